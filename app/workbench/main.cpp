@@ -1,0 +1,70 @@
+// xtas-workbench: the desktop workbench. Opens DATASET (default: the bundled sample).
+#include "mainwindow.h"
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QDir>
+#include <QFileInfo>
+#include <QMessageBox>
+#include <QTimer>
+
+namespace {
+
+// The bundled sample: next to an installed binary (../share/xtas/samples/toycar), else the
+// source tree's copy the build was configured with.
+QString findSample()
+{
+    const QString installed = QDir(QCoreApplication::applicationDirPath()).filePath(QStringLiteral("../share/xtas/samples/toycar"));
+    if (QFileInfo::exists(installed))
+        return QDir::cleanPath(installed);
+    return QStringLiteral(XTAS_SAMPLE_DIR);
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    QApplication app(argc, argv);
+    QApplication::setApplicationName(QStringLiteral("XTAS Workbench"));
+    QApplication::setOrganizationName(QStringLiteral("XTAS"));
+    QApplication::setApplicationVersion(QStringLiteral(XTAS_VERSION));
+
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral("Annotate, audit and correct action segmentations of assembly demonstrations."));
+    parser.addHelpOption();
+    parser.addVersionOption();
+    parser.addPositionalArgument(QStringLiteral("DATASET"), QStringLiteral("Dataset folder (default: the bundled sample)."));
+    parser.addOption({QStringLiteral("stream"), QStringLiteral("Select this stream after opening."), QStringLiteral("NAME")});
+    parser.addOption({QStringLiteral("screenshot"), QStringLiteral("Render the window to FILE (PNG) and exit."), QStringLiteral("FILE")});
+    parser.process(app);
+
+    const QString sample = findSample();
+    const QString folder = parser.positionalArguments().value(0, sample);
+    xtas::MainWindow window(sample);
+    QString error;
+    const bool screenshot = parser.isSet(QStringLiteral("screenshot"));
+    if (!window.openDataset(folder, &error, screenshot)) {
+        if (screenshot) {
+            fprintf(stderr, "xtas-workbench: %s\n", qPrintable(error));
+            return 1;
+        }
+    }
+    if (parser.isSet(QStringLiteral("stream")) && !window.selectStream(parser.value(QStringLiteral("stream")))) {
+        fprintf(stderr, "xtas-workbench: no stream named \"%s\" in %s\n", qPrintable(parser.value(QStringLiteral("stream"))), qPrintable(folder));
+        if (screenshot)
+            return 1;
+    }
+    if (screenshot) {
+        window.resize(1600, 900);
+        window.show();
+        QApplication::processEvents();
+        const QString file = parser.value(QStringLiteral("screenshot"));
+        if (!window.grab().save(file, "PNG")) {
+            fprintf(stderr, "xtas-workbench: cannot write %s\n", qPrintable(file));
+            return 1;
+        }
+        return 0;
+    }
+    window.show();
+    return app.exec();
+}

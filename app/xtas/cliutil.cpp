@@ -1,0 +1,87 @@
+#include "cliutil.h"
+
+#include <QRegularExpression>
+
+#include <csignal>
+#include <cstdio>
+
+namespace xtas::cli {
+
+namespace {
+std::atomic<bool> g_interrupted{false};
+extern "C" void onSignal(int) { g_interrupted.store(true); }
+} // namespace
+
+QTextStream &out()
+{
+    static QTextStream stream(stdout);
+    return stream;
+}
+
+QTextStream &err()
+{
+    static QTextStream stream(stderr);
+    return stream;
+}
+
+std::optional<int> parseArguments(QCommandLineParser &parser, const QStringList &args, const QString &command)
+{
+    parser.setOptionsAfterPositionalArgumentsMode(QCommandLineParser::ParseAsOptions);
+    if (!parser.parse(args))
+        return usageError(parser, command, parser.errorText());
+    if (parser.isSet(QStringLiteral("help"))) {
+        // Qt prints the binary's path; users type "xtas COMMAND".
+        out() << parser.helpText().replace(QRegularExpression(QStringLiteral("^Usage: \\S+")), QStringLiteral("Usage: xtas ") + command);
+        out().flush();
+        return 0;
+    }
+    return std::nullopt;
+}
+
+int usageError(const QCommandLineParser &, const QString &command, const QString &message)
+{
+    err() << "xtas " << command << ": " << message << "\n"
+          << "Run 'xtas " << command << " --help' for usage.\n";
+    err().flush();
+    return 2;
+}
+
+bool intOption(const QCommandLineParser &parser, const QString &name, int min, int max, int *value)
+{
+    if (!parser.isSet(name))
+        return true;
+    bool ok = false;
+    const int v = parser.value(name).toInt(&ok);
+    if (!ok || v < min || v > max) {
+        err() << "--" << name << ": expected an integer from " << min << " to " << max << ", got \"" << parser.value(name) << "\"\n";
+        err().flush();
+        return false;
+    }
+    *value = v;
+    return true;
+}
+
+bool doubleOption(const QCommandLineParser &parser, const QString &name, double min, double max, double *value)
+{
+    if (!parser.isSet(name))
+        return true;
+    bool ok = false;
+    const double v = parser.value(name).toDouble(&ok);
+    if (!ok || v < min || v > max) {
+        err() << "--" << name << ": expected a number from " << min << " to " << max << ", got \"" << parser.value(name) << "\"\n";
+        err().flush();
+        return false;
+    }
+    *value = v;
+    return true;
+}
+
+const std::atomic<bool> &interruptFlag() { return g_interrupted; }
+
+void installInterruptHandler()
+{
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+}
+
+} // namespace xtas::cli

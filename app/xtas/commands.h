@@ -1,0 +1,13 @@
+#pragma once
+// The subcommands of `xtas`. Each parses its own arguments (args[0] is the command name), prints
+// results on stdout and progress and errors on stderr, and returns the process exit code:
+// 0 success, 1 the input has problems or the job failed, 2 bad usage, 130 interrupted.
+
+#include <QStringList>
+
+namespace xtas::cli {
+
+int runValidate(const QStringList &args);
+int runSynth(const QStringList &args);
+
+} // namespace xtas::cli

@@ -1,0 +1,43 @@
+// xtas: the headless command-line tool over xtas_core. Dispatches to a subcommand.
+#include "cliutil.h"
+#include "commands.h"
+
+#include <QCoreApplication>
+
+#include <functional>
+#include <map>
+
+int main(int argc, char **argv)
+{
+    QCoreApplication app(argc, argv);
+    QCoreApplication::setApplicationName(QStringLiteral("xtas"));
+    QCoreApplication::setApplicationVersion(QStringLiteral(XTAS_VERSION));
+    using Command = std::function<int(const QStringList &)>;
+    const std::map<QString, std::pair<Command, QString>> commands{
+        {QStringLiteral("validate"), {xtas::cli::runValidate, QStringLiteral("check a dataset folder and list every problem")}},
+        {QStringLiteral("synth"), {xtas::cli::runSynth, QStringLiteral("write a synthetic cross-embodiment dataset")}},
+    };
+    const QStringList args = QCoreApplication::arguments();
+    const QString name = args.value(1);
+    const auto usage = [&](QTextStream &stream) {
+        stream << "Usage: xtas COMMAND [OPTIONS]   (xtas COMMAND --help for a command's options)\n\nCommands:\n";
+        for (const auto &[command, entry] : commands)
+            stream << "  " << command.leftJustified(10) << entry.second << "\n";
+        stream.flush();
+    };
+    if (name == QLatin1String("--version")) {
+        xtas::cli::out() << "xtas " << XTAS_VERSION << "\n";
+        return 0;
+    }
+    if (name.isEmpty() || name == QLatin1String("--help") || name == QLatin1String("-h") || name == QLatin1String("help")) {
+        usage(xtas::cli::out());
+        return name.isEmpty() ? 2 : 0;
+    }
+    const auto it = commands.find(name);
+    if (it == commands.end()) {
+        xtas::cli::err() << "xtas: unknown command \"" << name << "\"\n";
+        usage(xtas::cli::err());
+        return 2;
+    }
+    return it->second.first(args.mid(1));
+}

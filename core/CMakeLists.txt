@@ -1,0 +1,25 @@
+# xtas_core: the headless library (no QtWidgets). Torch headers appear only in ml/ sources.
+add_library(xtas_core STATIC
+  common/expected.h
+  common/atomicfile.h common/atomicfile.cpp
+  common/textio.h common/textio.cpp
+  data/vocabulary.h data/vocabulary.cpp
+  data/segments.h data/segments.cpp
+  data/npy.h data/npy.cpp
+  data/labelfile.h data/labelfile.cpp
+  data/splitbundle.h data/splitbundle.cpp
+  data/dataset.h data/dataset.cpp
+  data/datasetmanifest.h data/datasetmanifest.cpp
+  data/annotationdocument.h data/annotationdocument.cpp
+  data/validator.h data/validator.cpp
+  media/videoprobe.h media/videoprobe.cpp
+  synth/synthconfig.h
+  synth/taskgrammar.h synth/taskgrammar.cpp
+  synth/featuregenerator.h synth/featuregenerator.cpp
+  synth/scenerenderer.h synth/scenerenderer.cpp
+  synth/synthesizer.h synth/synthesizer.cpp
+)
+target_include_directories(xtas_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(xtas_core PUBLIC Qt6::Core Qt6::Gui PRIVATE ${OpenCV_LIBS} Eigen3::Eigen)
+target_include_directories(xtas_core PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(xtas_core PRIVATE ${XTAS_WARNING_FLAGS})

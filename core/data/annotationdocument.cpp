@@ -1,0 +1,186 @@
+#include "data/annotationdocument.h"
+
+#include "common/atomicfile.h"
+#include "common/textio.h"
+#include "data/labelfile.h"
+
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QJsonParseError>
+
+namespace xtas {
+
+QString provenanceName(Provenance p)
+{
+    switch (p) {
+    case Provenance::Human: return QStringLiteral("human");
+    case Provenance::Model: return QStringLiteral("model");
+    case Provenance::Vlm: return QStringLiteral("vlm");
+    case Provenance::Import: return QStringLiteral("import");
+    }
+    return QString();
+}
+
+bool parseProvenance(const QString &text, Provenance *out)
+{
+    for (Provenance p : {Provenance::Human, Provenance::Model, Provenance::Vlm, Provenance::Import})
+        if (provenanceName(p) == text) {
+            *out = p;
+            return true;
+        }
+    return false;
+}
+
+bool AnnotatedSegment::operator==(const AnnotatedSegment &o) const
+{
+    return start == o.start && end == o.end && label == o.label && source == o.source && author == o.author &&
+           time == o.time;
+}
+
+AnnotationDocument AnnotationDocument::fromLabels(const QString &stream, const FrameLabels &labels, Provenance source,
+                                                  const QString &author, const QDateTime &time)
+{
+    AnnotationDocument doc;
+    doc.stream = stream;
+    doc.frameCount = int(labels.size());
+    for (const Segment &s : segmentsFromLabels(labels))
+        doc.segments.push_back({s.start, s.end, s.label, source, author, time.toUTC()});
+    return doc;
+}
+
+AnnotationDocument AnnotationDocument::empty(const QString &stream, int frameCount)
+{
+    AnnotationDocument doc;
+    doc.stream = stream;
+    doc.frameCount = frameCount;
+    if (frameCount > 0)
+        doc.segments.push_back({0, frameCount, kUnlabelled, Provenance::Human, QString(), QDateTime()});
+    return doc;
+}
+
+Segments AnnotationDocument::plainSegments() const
+{
+    Segments out;
+    out.reserve(segments.size());
+    for (const AnnotatedSegment &s : segments)
+        out.push_back(s.segment());
+    return out;
+}
+
+FrameLabels AnnotationDocument::labels() const { return labelsFromSegments(plainSegments(), frameCount); }
+
+int AnnotationDocument::unlabelledFrames() const
+{
+    int n = 0;
+    for (const AnnotatedSegment &s : segments)
+        if (s.label == kUnlabelled)
+            n += s.end - s.start;
+    return n;
+}
+
+QString AnnotationDocument::checkConsistency() const { return checkTiling(plainSegments(), frameCount); }
+
+QByteArray AnnotationDocument::toJson(const Vocabulary &vocabulary) const
+{
+    QJsonArray segs;
+    for (const AnnotatedSegment &s : segments) {
+        QJsonObject o{{QStringLiteral("start"), s.start},
+                      {QStringLiteral("end"), s.end},
+                      {QStringLiteral("label"), s.label == kUnlabelled ? QJsonValue() : QJsonValue(vocabulary.name(s.label))},
+                      {QStringLiteral("source"), provenanceName(s.source)}};
+        if (!s.author.isEmpty())
+            o.insert(QStringLiteral("author"), s.author);
+        if (s.time.isValid())
+            o.insert(QStringLiteral("time"), s.time.toUTC().toString(Qt::ISODateWithMs));
+        segs.append(o);
+    }
+    const QJsonObject root{{QStringLiteral("schema"), QStringLiteral("xtas-annotation")},
+                           {QStringLiteral("schema_version"), kAnnotationSchemaVersion},
+                           {QStringLiteral("stream"), stream},
+                           {QStringLiteral("frames"), frameCount},
+                           {QStringLiteral("segments"), segs}};
+    return QJsonDocument(root).toJson(QJsonDocument::Indented);
+}
+
+Expected<AnnotationDocument> AnnotationDocument::fromJson(const QByteArray &json, const QString &fileName,
+                                                          const Vocabulary &vocabulary)
+{
+    QJsonParseError parseError;
+    const QJsonDocument doc = QJsonDocument::fromJson(json, &parseError);
+    if (parseError.error != QJsonParseError::NoError)
+        return makeError(QStringLiteral("%1: invalid JSON at byte %2: %3")
+                             .arg(fileName).arg(parseError.offset).arg(parseError.errorString()));
+    const QJsonObject root = doc.object();
+    if (root.value(QStringLiteral("schema")).toString() != QLatin1String("xtas-annotation"))
+        return makeError(QStringLiteral("%1: not an xtas annotation file (schema \"xtas-annotation\" expected)").arg(fileName));
+    if (root.value(QStringLiteral("schema_version")).toInt() > kAnnotationSchemaVersion)
+        return makeError(QStringLiteral("%1: schema_version %2 is newer than this program reads")
+                             .arg(fileName).arg(root.value(QStringLiteral("schema_version")).toInt()));
+    AnnotationDocument out;
+    out.stream = root.value(QStringLiteral("stream")).toString();
+    out.frameCount = root.value(QStringLiteral("frames")).toInt(-1);
+    if (out.frameCount < 0)
+        return makeError(QStringLiteral("%1: \"frames\" is missing or negative").arg(fileName));
+    const QJsonArray segs = root.value(QStringLiteral("segments")).toArray();
+    for (int i = 0; i < segs.size(); ++i) {
+        const QJsonObject o = segs[i].toObject();
+        AnnotatedSegment s;
+        s.start = o.value(QStringLiteral("start")).toInt(-1);
+        s.end = o.value(QStringLiteral("end")).toInt(-1);
+        const QJsonValue label = o.value(QStringLiteral("label"));
+        if (!label.isNull() && !label.isUndefined()) {
+            s.label = vocabulary.id(label.toString());
+            if (s.label < 0)
+                return makeError(QStringLiteral("%1: segments[%2]: unknown label \"%3\"").arg(fileName).arg(i).arg(label.toString()));
+        }
+        if (!parseProvenance(o.value(QStringLiteral("source")).toString(QStringLiteral("human")), &s.source))
+            return makeError(QStringLiteral("%1: segments[%2]: unknown source \"%3\" (human, model, vlm or import)")
+                                 .arg(fileName).arg(i).arg(o.value(QStringLiteral("source")).toString()));
+        s.author = o.value(QStringLiteral("author")).toString();
+        if (o.contains(QStringLiteral("time"))) {
+            s.time = QDateTime::fromString(o.value(QStringLiteral("time")).toString(), Qt::ISODateWithMs);
+            if (!s.time.isValid())
+                return makeError(QStringLiteral("%1: segments[%2]: the time is not an ISO 8601 date").arg(fileName).arg(i));
+        }
+        out.segments.push_back(std::move(s));
+    }
+    if (const QString bad = out.checkConsistency(); !bad.isEmpty())
+        return makeError(QStringLiteral("%1: the segments do not tile the stream: %2").arg(fileName, bad));
+    return out;
+}
+
+Expected<void> AnnotationDocument::save(const QString &path, const Vocabulary &vocabulary) const
+{
+    if (const QString bad = checkConsistency(); !bad.isEmpty())
+        return makeError(QStringLiteral("%1: not saved, the annotation is inconsistent: %2").arg(path, bad));
+    return writeFileAtomically(path, toJson(vocabulary));
+}
+
+Expected<AnnotationDocument> AnnotationDocument::load(const QString &path, const Vocabulary &vocabulary)
+{
+    auto bytes = readWholeFile(path);
+    if (!bytes)
+        return Error{bytes.error()};
+    return fromJson(*bytes, path, vocabulary);
+}
+
+Expected<void> AnnotationDocument::exportGroundTruth(const QString &path, const Vocabulary &vocabulary) const
+{
+    for (const AnnotatedSegment &s : segments)
+        if (s.label == kUnlabelled)
+            return makeError(QStringLiteral("%1: not exported: frames %2-%3 of %4 are unlabelled")
+                                 .arg(path).arg(s.start).arg(s.end - 1).arg(stream));
+    return writeLabelFile(path, labels(), vocabulary);
+}
+
+Expected<AnnotationDocument> AnnotationDocument::importGroundTruth(const QString &path, const QString &stream,
+                                                                  const Vocabulary &vocabulary, const QString &author)
+{
+    auto labels = readLabelFile(path, vocabulary);
+    if (!labels)
+        return Error{labels.error()};
+    return fromLabels(stream, *labels, Provenance::Import, author, QDateTime::currentDateTimeUtc());
+}
+
+} // namespace xtas

@@ -1,0 +1,8 @@
+# xtas_ui: Qt Widgets on top of xtas_core. No ML or file-format work here.
+add_library(xtas_ui STATIC
+  mainwindow.h mainwindow.cpp
+  datasettreemodel.h datasettreemodel.cpp
+)
+target_include_directories(xtas_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(xtas_ui PUBLIC xtas_core Qt6::Widgets)
+target_compile_options(xtas_ui PRIVATE ${XTAS_WARNING_FLAGS})

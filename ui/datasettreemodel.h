@@ -1,0 +1,23 @@
+#pragma once
+// DatasetTreeModel: the dataset browser's model: domain -> split -> demonstration -> stream, with
+// frame counts and annotation status. Read-only; rebuilt when a dataset is opened.
+
+#include "data/dataset.h"
+
+#include <QStandardItemModel>
+
+namespace xtas {
+
+class DatasetTreeModel : public QStandardItemModel {
+    Q_OBJECT
+public:
+    enum Column { NameColumn, FramesColumn, StatusColumn, ColumnCount };
+    enum Role { StreamNameRole = Qt::UserRole + 1 };
+
+    explicit DatasetTreeModel(QObject *parent = nullptr);
+    void setDataset(const Dataset &dataset);
+
+    static QString statusText(AnnotationStatus status);
+};
+
+} // namespace xtas
