@@ -13,6 +13,7 @@ add_library(xtas_core STATIC
   data/annotationdocument.h data/annotationdocument.cpp
   data/validator.h data/validator.cpp
   media/videoprobe.h media/videoprobe.cpp
+  media/videoframereader.h media/videoframereader.cpp
   synth/synthconfig.h
   synth/taskgrammar.h synth/taskgrammar.cpp
   synth/featuregenerator.h synth/featuregenerator.cpp

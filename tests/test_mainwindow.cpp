@@ -5,6 +5,7 @@
 #include "testutil.h"
 
 #include <QAbstractItemModelTester>
+#include <QLabel>
 #include <QTemporaryDir>
 #include <QTextBrowser>
 #include <QTreeView>
@@ -51,7 +52,7 @@ private Q_SLOTS:
         const QModelIndex demo = model.index(0, 0, train);
         QCOMPARE(model.rowCount(demo), 2); // left and right
         QCOMPARE(model.index(0, DatasetTreeModel::StatusColumn, demo).data().toString(), QStringLiteral("ground truth"));
-        QCOMPARE(model.index(0, DatasetTreeModel::StatusColumn, train).data().toString(), QStringLiteral("2 of 2 views"));
+        QCOMPARE(model.index(0, DatasetTreeModel::StatusColumn, train).data().toString(), QStringLiteral("2 of 2 views annotated"));
         model.setDataset(*ds); // rebuilding keeps the tester happy
     }
 
@@ -90,6 +91,27 @@ private Q_SLOTS:
         QVERIFY2(window.openDataset(sample, &error, true), qPrintable(error));
         QVERIFY(window.dataset().streamCount() > 0);
         QVERIFY(window.browser()->model()->rowCount() == 2);
+        // Selecting a robot view draws a still of both wrist views from the real videos.
+        QVERIFY(window.selectStream(QStringLiteral("robot_001_right")));
+        QLabel *preview = nullptr;
+        for (QLabel *l : window.findChildren<QLabel *>())
+            if (l->accessibleName() == QLatin1String("Synchronised views"))
+                preview = l;
+        QVERIFY(preview);
+        const QImage strip = preview->pixmap().toImage();
+        QVERIFY(strip.width() > 2 * 300);
+        // Sample the centres of the two tiles: real frames are neither blank nor equal.
+        const QImage left = strip.copy(8, 4, 300, 225), right = strip.copy(316, 4, 300, 225);
+        const auto distinctColours = [](const QImage &img) {
+            QSet<QRgb> seen;
+            for (int y = 0; y < img.height(); y += 5)
+                for (int x = 0; x < img.width(); x += 5)
+                    seen.insert(img.pixel(x, y));
+            return seen.size();
+        };
+        QVERIFY(distinctColours(left) > 50);
+        QVERIFY(distinctColours(right) > 50);
+        QVERIFY(left != right);
     }
 };
 

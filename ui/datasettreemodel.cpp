@@ -49,10 +49,9 @@ void DatasetTreeModel::setDataset(const Dataset &dataset)
                     frames->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
                     demoItem->appendRow({name, frames, new QStandardItem(statusText(status))});
                 }
-                if (!demo.streams.empty())
-                    demoItem->setData(demo.streams.front().name, StreamNameRole);
+                demoItem->setData(demo.id, DemonstrationRole);
                 splitItem->appendRow({demoItem, new QStandardItem(),
-                                      new QStandardItem(tr("%1 of %2 views").arg(annotated).arg(demo.streams.size()))});
+                                      new QStandardItem(tr("%1 of %2 views annotated").arg(annotated).arg(demo.streams.size()))});
                 ++domainDemos;
             }
             splitItem->setText(QStringLiteral("%1 (%2)").arg(split).arg(demos.size()));

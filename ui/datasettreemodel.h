@@ -12,7 +12,7 @@ class DatasetTreeModel : public QStandardItemModel {
     Q_OBJECT
 public:
     enum Column { NameColumn, FramesColumn, StatusColumn, ColumnCount };
-    enum Role { StreamNameRole = Qt::UserRole + 1 };
+    enum Role { StreamNameRole = Qt::UserRole + 1, DemonstrationRole };
 
     explicit DatasetTreeModel(QObject *parent = nullptr);
     void setDataset(const Dataset &dataset);

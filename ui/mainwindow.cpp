@@ -2,6 +2,8 @@
 
 #include "datasettreemodel.h"
 
+#include "media/videoframereader.h"
+
 #include <QAction>
 #include <QApplication>
 #include <QDir>
@@ -10,10 +12,12 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPainter>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTextBrowser>
 #include <QTreeView>
+#include <QVBoxLayout>
 
 namespace xtas {
 
@@ -29,11 +33,21 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent)
     m_tree->setAccessibleName(tr("Dataset browser"));
     m_details = new QTextBrowser;
     m_details->setAccessibleName(tr("Stream details"));
+    m_preview = new QLabel;
+    m_preview->setAlignment(Qt::AlignCenter);
+    m_preview->setMinimumHeight(260);
+    m_preview->setAccessibleName(tr("Synchronised views"));
+    auto *right = new QWidget;
+    auto *rightLayout = new QVBoxLayout(right);
+    rightLayout->setContentsMargins(0, 0, 0, 0);
+    rightLayout->addWidget(m_preview);
+    rightLayout->addWidget(m_details, 1);
     auto *splitter = new QSplitter;
     splitter->addWidget(m_tree);
-    splitter->addWidget(m_details);
-    splitter->setStretchFactor(0, 2);
-    splitter->setStretchFactor(1, 3);
+    splitter->addWidget(right);
+    splitter->setStretchFactor(0, 0);
+    splitter->setStretchFactor(1, 1);
+    splitter->setSizes({480, 720});
     setCentralWidget(splitter);
     m_status = new QLabel;
     statusBar()->addWidget(m_status, 1);
@@ -86,6 +100,7 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
     m_status->setText(tr("%1 demonstrations, %2 streams, %3 classes")
                           .arg(m_dataset.demonstrations.size()).arg(m_dataset.streamCount()).arg(m_dataset.vocabulary.size()));
     m_details->clear();
+    m_preview->clear();
     return true;
 }
 
@@ -102,10 +117,17 @@ bool MainWindow::selectStream(const QString &name)
 
 void MainWindow::showSelection()
 {
-    const QString name = m_tree->currentIndex().siblingAtColumn(0).data(DatasetTreeModel::StreamNameRole).toString();
+    const QModelIndex current = m_tree->currentIndex().siblingAtColumn(0);
+    QString name = current.data(DatasetTreeModel::StreamNameRole).toString();
+    if (name.isEmpty()) { // a demonstration row: show its first view
+        for (const Demonstration &d : m_dataset.demonstrations)
+            if (d.id == current.data(DatasetTreeModel::DemonstrationRole).toString())
+                name = d.streams.front().name;
+    }
     const StreamRef ref = m_dataset.find(name);
     if (!ref.isValid()) {
         m_details->clear();
+        m_preview->clear();
         return;
     }
     const Demonstration &demo = m_dataset.demonstration(ref);
@@ -127,6 +149,44 @@ void MainWindow::showSelection()
     row(tr("Annotation"), DatasetTreeModel::statusText(m_dataset.annotationStatus(ref)));
     html += QStringLiteral("</table>");
     m_details->setHtml(html);
+    showPreview(demo, s.name);
+}
+
+void MainWindow::showPreview(const Demonstration &demo, const QString &current)
+{
+    // The middle of the demonstration timeline, shown in every view at its own frame
+    // (stream frame = demonstration frame - the stream's offset).
+    int timeline = 0;
+    for (const StreamInfo &s : demo.streams)
+        timeline = std::max(timeline, s.frameOffset + std::max(s.frames, 0));
+    const int middle = timeline / 2;
+    const int tile = 300;
+    QPixmap strip(int(demo.streams.size()) * (tile + 8) + 8, tile * 3 / 4 + 30);
+    strip.fill(palette().color(QPalette::Window));
+    QPainter p(&strip);
+    for (int i = 0; i < int(demo.streams.size()); ++i) {
+        const StreamInfo &s = demo.streams[std::size_t(i)];
+        const QRect box(8 + i * (tile + 8), 4, tile, tile * 3 / 4);
+        const int frame = middle - s.frameOffset;
+        QString caption = s.view.isEmpty() ? s.name : s.view;
+        VideoFrameReader reader;
+        if (s.video.isEmpty()) {
+            caption += tr(": no video");
+        } else if (auto opened = reader.open(m_dataset.absolutePath(s.video)); !opened) {
+            caption += tr(": video cannot be opened");
+        } else if (auto image = reader.frame(frame); !image) {
+            caption += tr(": frame %1 cannot be read").arg(frame);
+        } else {
+            p.drawImage(box, image->scaled(box.size(), Qt::KeepAspectRatio, Qt::SmoothTransformation));
+            caption += tr(" - frame %1").arg(frame);
+        }
+        p.setPen(s.name == current ? palette().color(QPalette::Highlight) : palette().color(QPalette::Mid));
+        p.drawRect(box.adjusted(0, 0, -1, -1));
+        p.setPen(palette().color(QPalette::WindowText));
+        p.drawText(QRect(box.left(), box.bottom() + 4, tile, 20), Qt::AlignHCenter, caption);
+    }
+    p.end();
+    m_preview->setPixmap(strip);
 }
 
 } // namespace xtas

@@ -1,7 +1,7 @@
 #pragma once
 // MainWindow: the workbench's first window: open a dataset folder (dataset.json or an MS-TCN
 // layout) and browse its demonstrations by domain and split; the selected stream's files and
-// properties show beside the tree.
+// properties show beside the tree, with a synchronised still of every view of its demonstration.
 
 #include "data/dataset.h"
 
@@ -29,6 +29,7 @@ public:
 private:
     void openDialog();
     void showSelection();
+    void showPreview(const Demonstration &demo, const QString &current);
     void createActions();
 
     QString m_sampleFolder;
@@ -36,6 +37,7 @@ private:
     DatasetTreeModel *m_model = nullptr;
     QTreeView *m_tree = nullptr;
     QTextBrowser *m_details = nullptr;
+    QLabel *m_preview = nullptr;
     QLabel *m_status = nullptr;
 };
 
