@@ -2,6 +2,7 @@
 add_library(xtas_ui STATIC
   mainwindow.h mainwindow.cpp
   datasettreemodel.h datasettreemodel.cpp
+  ${CMAKE_SOURCE_DIR}/resources/resources.qrc
 )
 target_include_directories(xtas_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(xtas_ui PUBLIC xtas_core Qt6::Widgets)

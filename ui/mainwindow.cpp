@@ -25,11 +25,13 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent)
     : QMainWindow(parent), m_sampleFolder(std::move(sampleFolder)), m_model(new DatasetTreeModel(this))
 {
     setWindowTitle(tr("XTAS Workbench"));
+    setWindowIcon(QIcon(QStringLiteral(":/xtas/icons/xtas.png")));
     m_tree = new QTreeView;
     m_tree->setModel(m_model);
     m_tree->setEditTriggers(QAbstractItemView::NoEditTriggers);
     m_tree->setUniformRowHeights(true);
     m_tree->header()->setStretchLastSection(true);
+    m_tree->header()->setSectionResizeMode(DatasetTreeModel::NameColumn, QHeaderView::ResizeToContents);
     m_tree->setAccessibleName(tr("Dataset browser"));
     m_details = new QTextBrowser;
     m_details->setAccessibleName(tr("Stream details"));
@@ -94,8 +96,7 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
     m_dataset = std::move(*ds);
     m_model->setDataset(m_dataset);
     m_tree->expandToDepth(1);
-    for (int c = 0; c < DatasetTreeModel::ColumnCount; ++c)
-        m_tree->resizeColumnToContents(c);
+    m_tree->resizeColumnToContents(DatasetTreeModel::FramesColumn);
     setWindowTitle(tr("%1 - XTAS Workbench").arg(QDir::toNativeSeparators(m_dataset.root)));
     m_status->setText(tr("%1 demonstrations, %2 streams, %3 classes")
                           .arg(m_dataset.demonstrations.size()).arg(m_dataset.streamCount()).arg(m_dataset.vocabulary.size()));
