@@ -12,9 +12,11 @@ add_library(xtas_core STATIC
   data/datasetmanifest.h data/datasetmanifest.cpp
   data/annotationdocument.h data/annotationdocument.cpp
   data/validator.h data/validator.cpp
+  eval/metrics.h eval/metrics.cpp
+  eval/folderscoring.h eval/folderscoring.cpp
   media/videoprobe.h media/videoprobe.cpp
   media/videoframereader.h media/videoframereader.cpp
-  synth/synthconfig.h
+  synth/synthconfig.h synth/synthconfig.cpp
   synth/taskgrammar.h synth/taskgrammar.cpp
   synth/featuregenerator.h synth/featuregenerator.cpp
   synth/scenerenderer.h synth/scenerenderer.cpp

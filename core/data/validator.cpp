@@ -90,7 +90,7 @@ public:
         m_report.streams = ds->streamCount();
         for (int d = 0; d < int(ds->demonstrations.size()); ++d)
             for (int s = 0; s < int(ds->demonstrations[d].streams.size()); ++s)
-                checkStream(ds->demonstrations[d], ds->demonstrations[d].streams[s],
+                checkStream(ds->demonstrations[d].streams[s],
                             QStringLiteral("demonstrations[%1].streams[%2]").arg(d).arg(s));
         for (const Demonstration &d : ds->demonstrations)
             checkDemonstration(d);
@@ -215,7 +215,7 @@ private:
         return info->frames;
     }
 
-    void checkStream(const Demonstration &demo, const StreamInfo &s, const QString &where)
+    void checkStream(const StreamInfo &s, const QString &where)
     {
         m_streamName = s.name;
         const QString featurePath = checkedPath(s.features, where, QStringLiteral("features"));
@@ -231,7 +231,7 @@ private:
         if (s.features.isEmpty())
             warning(QStringLiteral("no-features"), QString(), QStringLiteral("stream %1").arg(s.name),
                     QStringLiteral("no features (run `xtas extract` to compute them)"));
-        if (s.labels.isEmpty() && demo.domain == Domain::Robot && s.splits.isEmpty() == false)
+        if (s.labels.isEmpty())
             warning(QStringLiteral("no-labels"), QString(), QStringLiteral("stream %1").arg(s.name), QStringLiteral("no ground-truth labels"));
 
         // Frame counts: features are the reference, since every model reads them.

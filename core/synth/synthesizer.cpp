@@ -23,39 +23,6 @@
 
 namespace xtas {
 
-QJsonObject SynthConfig::toJson() const
-{
-    return {{QStringLiteral("seed"), QString::number(seed)},
-            {QStringLiteral("hand_train"), handTrain},
-            {QStringLiteral("hand_val"), handVal},
-            {QStringLiteral("robot_train"), robotTrain},
-            {QStringLiteral("robot_val"), robotVal},
-            {QStringLiteral("robot_test"), robotTest},
-            {QStringLiteral("robot_cal"), robotCal},
-            {QStringLiteral("feature_dim"), featureDim},
-            {QStringLiteral("fps"), fps},
-            {QStringLiteral("length_scale"), lengthScale},
-            {QStringLiteral("robot_slowdown"), robotSlowdown},
-            {QStringLiteral("duration_shape"), durationShape},
-            {QStringLiteral("idle_between_steps"), idleBetweenSteps},
-            {QStringLiteral("mistake_rate"), mistakeRate},
-            {QStringLiteral("signal_dims"), signalDims},
-            {QStringLiteral("verb_weight"), verbWeight},
-            {QStringLiteral("object_weight"), objectWeight},
-            {QStringLiteral("motion_weight"), motionWeight},
-            {QStringLiteral("transition_frames"), transitionFrames},
-            {QStringLiteral("domain_rotation"), domainRotation},
-            {QStringLiteral("domain_offset"), domainOffset},
-            {QStringLiteral("hand_noise"), handNoise},
-            {QStringLiteral("robot_noise"), robotNoise},
-            {QStringLiteral("noise_correlation"), noiseCorrelation},
-            {QStringLiteral("view_occlusion"), viewOcclusion},
-            {QStringLiteral("view_rotation"), viewRotation},
-            {QStringLiteral("videos"), videos},
-            {QStringLiteral("video_size"), QStringLiteral("%1x%2").arg(videoWidth).arg(videoHeight)},
-            {QStringLiteral("max_right_offset"), maxRightOffset}};
-}
-
 namespace {
 
 const QString kGeneratorName = QStringLiteral("xtas synth");
@@ -186,17 +153,26 @@ Expected<void> writeVideo(const QString &path, const SceneRenderer &renderer, in
 
 Synthesizer::Synthesizer(SynthConfig config) : m_config(config) {}
 
-Dataset Synthesizer::plan(const QString &outDir) const
+namespace {
+
+Dataset datasetOf(const QString &outDir, const std::vector<PlannedDemo> &demos, const SynthConfig &config)
 {
     Dataset ds;
     ds.root = QFileInfo(outDir).absoluteFilePath();
     ds.vocabulary = Vocabulary::toyCarAssembly();
-    for (PlannedDemo &p : planDemos(m_config, ds.vocabulary))
-        ds.demonstrations.push_back(std::move(p.demo));
+    for (const PlannedDemo &p : demos)
+        ds.demonstrations.push_back(p.demo);
     ds.metadata = {{QStringLiteral("generator"), kGeneratorName},
                    {QStringLiteral("synthetic"), true},
-                   {QStringLiteral("config"), m_config.toJson()}};
+                   {QStringLiteral("config"), config.toJson()}};
     return ds;
+}
+
+} // namespace
+
+Dataset Synthesizer::plan(const QString &outDir) const
+{
+    return datasetOf(outDir, planDemos(m_config, Vocabulary::toyCarAssembly()), m_config);
 }
 
 Expected<Dataset> Synthesizer::run(const QString &outDir, const std::function<void(const SynthProgress &)> &progress,
@@ -204,8 +180,8 @@ Expected<Dataset> Synthesizer::run(const QString &outDir, const std::function<vo
 {
     if (auto ok = prepareOutputFolder(outDir); !ok)
         return Error{ok.error()};
-    Dataset ds = plan(outDir);
-    const std::vector<PlannedDemo> demos = planDemos(m_config, ds.vocabulary);
+    const std::vector<PlannedDemo> demos = planDemos(m_config, Vocabulary::toyCarAssembly());
+    Dataset ds = datasetOf(outDir, demos, m_config);
     const FeatureGenerator features(ds.vocabulary, m_config);
 
     struct Job {
