@@ -5,6 +5,7 @@ add_executable(xtas
   xtas/commands.h
   xtas/cmd_validate.cpp
   xtas/cmd_synth.cpp
+  xtas/cmd_score.cpp
 )
 target_link_libraries(xtas PRIVATE xtas_core)
 target_compile_definitions(xtas PRIVATE XTAS_VERSION="${PROJECT_VERSION}")

@@ -9,5 +9,6 @@ namespace xtas::cli {
 
 int runValidate(const QStringList &args);
 int runSynth(const QStringList &args);
+int runScore(const QStringList &args);
 
 } // namespace xtas::cli

@@ -16,6 +16,7 @@ int main(int argc, char **argv)
     const std::map<QString, std::pair<Command, QString>> commands{
         {QStringLiteral("validate"), {xtas::cli::runValidate, QStringLiteral("check a dataset folder and list every problem")}},
         {QStringLiteral("synth"), {xtas::cli::runSynth, QStringLiteral("write a synthetic cross-embodiment dataset")}},
+        {QStringLiteral("score"), {xtas::cli::runScore, QStringLiteral("score prediction files against ground truth (MS-TCN metrics)")}},
     };
     const QStringList args = QCoreApplication::arguments();
     const QString name = args.value(1);

@@ -1,0 +1,73 @@
+#include "cliutil.h"
+#include "commands.h"
+
+#include "eval/folderscoring.h"
+
+#include <QJsonDocument>
+#include <QJsonObject>
+
+namespace xtas::cli {
+
+int runScore(const QStringList &args)
+{
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral(
+        "Scores every prediction file in --pred against the ground-truth file of the same name, exactly as the\n"
+        "MS-TCN reference evaluation: frame accuracy over all GT frames, Edit averaged over videos, F1@{10,25,50}\n"
+        "with TP/FP/FN summed over videos (all x100). Predictions may be one label per line or the MS-TCN results\n"
+        "form. Background labels are left out of Edit and F1."));
+    parser.addHelpOption();
+    parser.addOption({QStringLiteral("gt"), QStringLiteral("Ground-truth folder (groundTruth/)."), QStringLiteral("DIR")});
+    parser.addOption({QStringLiteral("pred"), QStringLiteral("Prediction folder."), QStringLiteral("DIR")});
+    parser.addOption({QStringLiteral("mapping"), QStringLiteral("mapping.txt (default: beside the GT folder)."), QStringLiteral("FILE")});
+    parser.addOption({QStringLiteral("bg"), QStringLiteral("Background labels, comma-separated; '' for none (default: background)."), QStringLiteral("LABELS")});
+    parser.addOption({QStringLiteral("bundle"), QStringLiteral("Score only the videos this split bundle lists."), QStringLiteral("FILE")});
+    parser.addOption({QStringLiteral("json"), QStringLiteral("Print one JSON object.")});
+    if (auto code = parseArguments(parser, args, QStringLiteral("score")))
+        return *code;
+    if (!parser.isSet(QStringLiteral("gt")) || !parser.isSet(QStringLiteral("pred")))
+        return usageError(parser, QStringLiteral("score"), QStringLiteral("--gt DIR and --pred DIR are required"));
+
+    FolderScoringOptions options;
+    options.groundTruthDir = parser.value(QStringLiteral("gt"));
+    options.predictionDir = parser.value(QStringLiteral("pred"));
+    options.mappingFile = parser.value(QStringLiteral("mapping"));
+    options.bundleFile = parser.value(QStringLiteral("bundle"));
+    const bool defaultBackground = !parser.isSet(QStringLiteral("bg"));
+    options.background = defaultBackground ? QStringList{QStringLiteral("background")}
+                                           : parser.value(QStringLiteral("bg")).split(QLatin1Char(','), Qt::SkipEmptyParts);
+    Expected<FolderScores> result = scoreFolders(options);
+    // The default background class only applies when the vocabulary has one.
+    if (!result && defaultBackground && result.error().contains(QStringLiteral("background label \"background\""))) {
+        options.background.clear();
+        result = scoreFolders(options);
+    }
+    if (!result) {
+        err() << "xtas score: " << result.error() << "\n";
+        err().flush();
+        return 1;
+    }
+    const SegmentationScores &s = result->total;
+    if (parser.isSet(QStringLiteral("json"))) {
+        const QJsonObject o{{QStringLiteral("acc"), s.accuracy},     {QStringLiteral("edit"), s.edit},
+                            {QStringLiteral("f1_10"), s.f1[0]},      {QStringLiteral("f1_25"), s.f1[1]},
+                            {QStringLiteral("f1_50"), s.f1[2]},      {QStringLiteral("videos"), s.videos},
+                            {QStringLiteral("frames"), double(s.frames)}};
+        out() << QString::fromUtf8(QJsonDocument(o).toJson(QJsonDocument::Compact)) << "\n";
+    } else {
+        const auto row = [](const QString &name, const SegmentationScores &v) {
+            return QStringLiteral("%1 %2 %3 %4 %5 %6\n")
+                .arg(name, -28).arg(v.accuracy, 8, 'f', 4).arg(v.edit, 8, 'f', 4)
+                .arg(v.f1[0], 8, 'f', 4).arg(v.f1[1], 8, 'f', 4).arg(v.f1[2], 8, 'f', 4);
+        };
+        out() << QStringLiteral("%1 %2 %3 %4 %5 %6\n").arg(QStringLiteral("video"), -28).arg(QStringLiteral("Acc"), 8)
+                     .arg(QStringLiteral("Edit"), 8).arg(QStringLiteral("F1@10"), 8).arg(QStringLiteral("F1@25"), 8).arg(QStringLiteral("F1@50"), 8);
+        for (const VideoScore &v : result->videos)
+            out() << row(v.name, v.scores);
+        out() << row(QStringLiteral("all (%1 videos, %2 frames)").arg(s.videos).arg(s.frames), s);
+    }
+    out().flush();
+    return 0;
+}
+
+} // namespace xtas::cli
