@@ -6,8 +6,10 @@ add_executable(xtas
   xtas/cmd_validate.cpp
   xtas/cmd_synth.cpp
   xtas/cmd_score.cpp
+  xtas/cmd_train.cpp
+  xtas/cmd_predict.cpp
 )
-target_link_libraries(xtas PRIVATE xtas_core)
+target_link_libraries(xtas PRIVATE xtas_ml)
 target_compile_definitions(xtas PRIVATE XTAS_VERSION="${PROJECT_VERSION}")
 target_compile_options(xtas PRIVATE ${XTAS_WARNING_FLAGS})
 

@@ -26,3 +26,24 @@ target_include_directories(xtas_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(xtas_core PUBLIC Qt6::Core Qt6::Gui PRIVATE ${OpenCV_LIBS} Eigen3::Eigen)
 target_include_directories(xtas_core PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(xtas_core PRIVATE ${XTAS_WARNING_FLAGS})
+
+# xtas_ml: LibTorch models, loss, training, inference. The only target that sees torch headers;
+# its public headers (modelconfig, trainrecipe, modelbundle, trainingset, trainer, segmenter) are
+# plain C++ so the rest of the project links it without compiling torch.
+find_package(Torch REQUIRED)
+add_library(xtas_ml STATIC
+  ml/modelconfig.h ml/modelconfig.cpp
+  ml/trainrecipe.h
+  ml/modelbundle.h ml/modelbundle.cpp
+  ml/trainingset.h ml/trainingset.cpp
+  ml/trainer.h ml/trainer.cpp
+  ml/segmenter.h ml/segmenter.cpp
+  ml/segmentationnet.h ml/segmentationnet.cpp
+  ml/segmentationloss.h ml/segmentationloss.cpp
+  ml/torchutil.h ml/torchutil.cpp
+  ml/modelprobe.h ml/modelprobe.cpp
+)
+target_link_libraries(xtas_ml PUBLIC xtas_core PRIVATE ${TORCH_LIBRARIES})
+target_compile_options(xtas_ml PRIVATE ${XTAS_WARNING_FLAGS})
+# torch/torch.h costs ~20 s and 1.5 GB per file: compile it once.
+target_precompile_headers(xtas_ml PRIVATE <torch/torch.h>)

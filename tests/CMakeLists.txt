@@ -28,6 +28,7 @@ xtas_add_test(test_scenerenderer SOURCES test_scenerenderer.cpp LIBS xtas_core $
 target_include_directories(test_scenerenderer PRIVATE ${OpenCV_INCLUDE_DIRS})
 xtas_add_test(test_videoframereader SOURCES test_videoframereader.cpp LIBS xtas_core)
 xtas_add_test(test_metrics SOURCES test_metrics.cpp LIBS xtas_core)
+xtas_add_test(test_ml SOURCES test_ml.cpp LIBS xtas_ml)
 xtas_add_test(test_cli SOURCES test_cli.cpp LIBS xtas_core)
 add_dependencies(test_cli xtas)
 xtas_add_test(test_mainwindow SOURCES test_mainwindow.cpp LIBS xtas_ui)

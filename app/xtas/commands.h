@@ -10,5 +10,8 @@ namespace xtas::cli {
 int runValidate(const QStringList &args);
 int runSynth(const QStringList &args);
 int runScore(const QStringList &args);
+int runTrain(const QStringList &args);
+int runPredict(const QStringList &args);
+int runEval(const QStringList &args);
 
 } // namespace xtas::cli

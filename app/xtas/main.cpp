@@ -16,6 +16,9 @@ int main(int argc, char **argv)
     const std::map<QString, std::pair<Command, QString>> commands{
         {QStringLiteral("validate"), {xtas::cli::runValidate, QStringLiteral("check a dataset folder and list every problem")}},
         {QStringLiteral("synth"), {xtas::cli::runSynth, QStringLiteral("write a synthetic cross-embodiment dataset")}},
+        {QStringLiteral("train"), {xtas::cli::runTrain, QStringLiteral("train a segmentation model (MS-TCN++, MS-TCN, TCN)")}},
+        {QStringLiteral("predict"), {xtas::cli::runPredict, QStringLiteral("write per-stream logits and labels of a model on a split")}},
+        {QStringLiteral("eval"), {xtas::cli::runEval, QStringLiteral("score a model on a split")}},
         {QStringLiteral("score"), {xtas::cli::runScore, QStringLiteral("score prediction files against ground truth (MS-TCN metrics)")}},
     };
     const QStringList args = QCoreApplication::arguments();

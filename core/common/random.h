@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 namespace xtas {
 
@@ -94,5 +96,17 @@ private:
     double m_spare = 0.0;
     bool m_hasSpare = false;
 };
+
+// 0 .. n-1 in a random order (Fisher-Yates).
+inline std::vector<int> shuffledIndices(int n, Rng &rng)
+{
+    std::vector<int> order;
+    order.reserve(std::size_t(n > 0 ? n : 0));
+    for (int i = 0; i < n; ++i)
+        order.push_back(i);
+    for (int i = n - 1; i > 0; --i)
+        std::swap(order[std::size_t(i)], order[std::size_t(rng.below(i + 1))]);
+    return order;
+}
 
 } // namespace xtas

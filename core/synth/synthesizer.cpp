@@ -60,12 +60,8 @@ std::vector<PlannedDemo> planDemos(const SynthConfig &config, const Vocabulary &
 
     const int robotCount = config.robotTrain + config.robotVal + config.robotTest + config.robotCal;
     // Demonstrations are assigned to splits in a seeded random order (both views together).
-    std::vector<int> order(static_cast<std::size_t>(robotCount));
-    for (int i = 0; i < robotCount; ++i)
-        order[std::size_t(i)] = i;
     Rng shuffle(deriveSeed(config.seed, 0x5B117));
-    for (int i = robotCount - 1; i > 0; --i)
-        std::swap(order[std::size_t(i)], order[std::size_t(shuffle.below(i + 1))]);
+    const std::vector<int> order = shuffledIndices(robotCount, shuffle);
     std::vector<QString> splitOf(static_cast<std::size_t>(robotCount));
     int next = 0;
     for (const auto &[count, name] : {std::pair{config.robotTrain, splits::robotTrain}, {config.robotVal, splits::robotVal},

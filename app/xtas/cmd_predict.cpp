@@ -1,0 +1,154 @@
+#include "cliutil.h"
+#include "commands.h"
+
+#include "data/dataset.h"
+#include "data/labelfile.h"
+#include "eval/metrics.h"
+#include "ml/segmenter.h"
+#include "ml/trainer.h"
+#include "ml/trainingset.h"
+
+#include <QDir>
+#include <QJsonDocument>
+#include <QJsonObject>
+
+namespace xtas::cli {
+
+namespace {
+
+struct Loaded {
+    Segmenter model;
+    Dataset dataset;
+    TrainingSet streams;
+};
+
+// The model, the dataset and the split's features (and labels when `needLabels`), checked against
+// each other; prints the error and returns nothing on failure.
+std::optional<Loaded> load(const QCommandLineParser &parser, const QString &command, bool needLabels)
+{
+    setTorchThreads(parser.value(QStringLiteral("threads")).toInt());
+    auto model = Segmenter::load(parser.value(QStringLiteral("model")));
+    if (!model) {
+        err() << "xtas " << command << ": " << model.error() << "\n";
+        return std::nullopt;
+    }
+    auto ds = Dataset::open(parser.value(QStringLiteral("data")));
+    if (!ds) {
+        err() << "xtas " << command << ": " << ds.error() << "\n";
+        return std::nullopt;
+    }
+    if (const QString bad = model->vocabularyMismatch(ds->vocabulary.names()); !bad.isEmpty()) {
+        err() << "xtas " << command << ": " << bad << "\n";
+        return std::nullopt;
+    }
+    auto set = loadTrainingSet(*ds, parser.value(QStringLiteral("split")), model->bundle().config.featureDim, needLabels);
+    if (!set) {
+        err() << "xtas " << command << ": " << set.error() << "\n";
+        return std::nullopt;
+    }
+    return Loaded{std::move(*model), std::move(*ds), std::move(*set)};
+}
+
+void addModelOptions(QCommandLineParser &parser)
+{
+    parser.addHelpOption();
+    parser.addOption({QStringLiteral("model"), QStringLiteral("Model bundle folder."), QStringLiteral("BUNDLE")});
+    parser.addOption({QStringLiteral("data"), QStringLiteral("Dataset folder."), QStringLiteral("DS")});
+    parser.addOption({QStringLiteral("split"), QStringLiteral("Split to run on (e.g. robot_test)."), QStringLiteral("S")});
+    parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
+}
+
+std::optional<int> requireOptions(const QCommandLineParser &parser, const QString &command, const QStringList &names)
+{
+    for (const QString &n : names)
+        if (!parser.isSet(n))
+            return usageError(parser, command, QStringLiteral("--%1 is required").arg(n));
+    return std::nullopt;
+}
+
+} // namespace
+
+int runPredict(const QStringList &args)
+{
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral(
+        "Runs a model bundle on every stream of a split and writes, per stream, <stream>.logits.npy (float32, C x T,\n"
+        "last stage) and <stream>.txt (the predicted labels, one per line)."));
+    addModelOptions(parser);
+    parser.addOption({QStringLiteral("out"), QStringLiteral("Prediction folder to write."), QStringLiteral("DIR")});
+    if (auto code = parseArguments(parser, args, QStringLiteral("predict")))
+        return *code;
+    if (auto code = requireOptions(parser, QStringLiteral("predict"), {QStringLiteral("model"), QStringLiteral("data"), QStringLiteral("split"), QStringLiteral("out")}))
+        return *code;
+    auto loaded = load(parser, QStringLiteral("predict"), false);
+    if (!loaded)
+        return 1;
+    const QDir outDir(parser.value(QStringLiteral("out")));
+    installInterruptHandler();
+    for (int i = 0; i < loaded->streams.names.size(); ++i) {
+        if (interruptFlag().load())
+            return 130;
+        const QString &name = loaded->streams.names[i];
+        auto logits = loaded->model.logits(loaded->streams.features[std::size_t(i)], name);
+        if (!logits) {
+            err() << "xtas predict: " << logits.error() << "\n";
+            return 1;
+        }
+        Expected<void> ok = writeNpy(outDir.filePath(name + QStringLiteral(".logits.npy")), *logits);
+        if (ok)
+            ok = writeLabelFile(outDir.filePath(name + QStringLiteral(".txt")), Segmenter::argmax(*logits), loaded->dataset.vocabulary);
+        if (!ok) {
+            err() << "xtas predict: " << ok.error() << "\n";
+            return 1;
+        }
+        err() << QStringLiteral("[%1/%2] %3 (%4 frames)\n").arg(i + 1).arg(loaded->streams.names.size()).arg(name).arg(logits->cols());
+        err().flush();
+    }
+    out().flush();
+    return 0;
+}
+
+int runEval(const QStringList &args)
+{
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral(
+        "Runs a model bundle on a split and scores it against the ground truth with the MS-TCN metrics\n"
+        "(background: the dataset's background labels)."));
+    addModelOptions(parser);
+    parser.addOption({QStringLiteral("json"), QStringLiteral("Print one JSON object.")});
+    if (auto code = parseArguments(parser, args, QStringLiteral("eval")))
+        return *code;
+    if (auto code = requireOptions(parser, QStringLiteral("eval"), {QStringLiteral("model"), QStringLiteral("data"), QStringLiteral("split")}))
+        return *code;
+    auto loaded = load(parser, QStringLiteral("eval"), true);
+    if (!loaded)
+        return 1;
+    std::vector<bool> background(std::size_t(loaded->dataset.vocabulary.size()), false);
+    for (int c = 0; c < loaded->dataset.vocabulary.size(); ++c)
+        background[std::size_t(c)] = loaded->dataset.vocabulary.isBackground(c);
+    MetricAccumulator metrics(background);
+    for (int i = 0; i < loaded->streams.names.size(); ++i) {
+        auto logits = loaded->model.logits(loaded->streams.features[std::size_t(i)], loaded->streams.names[i]);
+        if (!logits) {
+            err() << "xtas eval: " << logits.error() << "\n";
+            return 1;
+        }
+        (void)metrics.add(Segmenter::argmax(*logits), loaded->streams.labels[std::size_t(i)], loaded->streams.names[i]);
+    }
+    const SegmentationScores s = metrics.scores();
+    if (parser.isSet(QStringLiteral("json"))) {
+        const QJsonObject o{{QStringLiteral("acc"), s.accuracy}, {QStringLiteral("edit"), s.edit},
+                            {QStringLiteral("f1_10"), s.f1[0]},  {QStringLiteral("f1_25"), s.f1[1]},
+                            {QStringLiteral("f1_50"), s.f1[2]},  {QStringLiteral("videos"), s.videos},
+                            {QStringLiteral("frames"), double(s.frames)}};
+        out() << QString::fromUtf8(QJsonDocument(o).toJson(QJsonDocument::Compact)) << "\n";
+    } else {
+        out() << QStringLiteral("%1 on %2 (%3 videos, %4 frames): Acc %5  Edit %6  F1@10 %7  F1@25 %8  F1@50 %9\n")
+                     .arg(loaded->model.bundle().folder, parser.value(QStringLiteral("split"))).arg(s.videos).arg(s.frames)
+                     .arg(s.accuracy, 0, 'f', 2).arg(s.edit, 0, 'f', 2).arg(s.f1[0], 0, 'f', 2).arg(s.f1[1], 0, 'f', 2).arg(s.f1[2], 0, 'f', 2);
+    }
+    out().flush();
+    return 0;
+}
+
+} // namespace xtas::cli

@@ -1,0 +1,122 @@
+#include "ml/modelbundle.h"
+
+#include "common/atomicfile.h"
+#include "common/textio.h"
+
+#include <QDir>
+#include <QFileInfo>
+#include <QJsonDocument>
+#include <QJsonParseError>
+
+namespace xtas {
+
+QString ModelBundle::modelPath() const { return QDir(folder).filePath(QStringLiteral("model.pt")); }
+QString ModelBundle::jsonPath() const { return QDir(folder).filePath(QStringLiteral("model.json")); }
+QString ModelBundle::optimizerPath() const { return QDir(folder).filePath(QStringLiteral("optimizer.pt")); }
+
+QJsonObject ModelBundle::toJson() const
+{
+    QJsonArray epochs;
+    for (const EpochRecord &e : history) {
+        QJsonObject o{{QStringLiteral("epoch"), e.epoch},
+                      {QStringLiteral("train_loss"), e.trainLoss},
+                      {QStringLiteral("lr"), e.learningRate},
+                      {QStringLiteral("seconds"), e.seconds}};
+        if (e.trainAccuracy >= 0)
+            o.insert(QStringLiteral("train_acc"), e.trainAccuracy);
+        if (e.validation)
+            o.insert(QStringLiteral("val"), *e.validation);
+        epochs.append(o);
+    }
+    QJsonObject root{{QStringLiteral("schema"), QStringLiteral("xtas-model")},
+                     {QStringLiteral("schema_version"), kBundleSchemaVersion},
+                     {QStringLiteral("arch"), config.arch},
+                     {QStringLiteral("config"), config.toJson()},
+                     {QStringLiteral("vocabulary"), QJsonArray::fromStringList(vocabulary)},
+                     {QStringLiteral("feature_dim"), config.featureDim},
+                     {QStringLiteral("parameters"), double(parameters)},
+                     {QStringLiteral("recipe"), recipe.toJson()},
+                     {QStringLiteral("seed"), QString::number(recipe.seed)},
+                     {QStringLiteral("init"), init.isEmpty() ? QJsonValue() : QJsonValue(init)},
+                     {QStringLiteral("state"), state},
+                     {QStringLiteral("data"), data},
+                     {QStringLiteral("history"), epochs}};
+    if (!calibration.isEmpty())
+        root.insert(QStringLiteral("calibration"), calibration);
+    return root;
+}
+
+Expected<ModelBundle> ModelBundle::fromJson(const QJsonObject &o, const QString &folder)
+{
+    ModelBundle b;
+    b.folder = folder;
+    const QString where = b.jsonPath();
+    if (o.value(QStringLiteral("schema")).toString() != QLatin1String("xtas-model"))
+        return makeError(QStringLiteral("%1: not a model bundle (schema \"xtas-model\" expected)").arg(where));
+    if (o.value(QStringLiteral("schema_version")).toInt() > kBundleSchemaVersion)
+        return makeError(QStringLiteral("%1: schema_version %2 is newer than this program reads").arg(where).arg(o.value(QStringLiteral("schema_version")).toInt()));
+    auto config = ModelConfig::fromJson(o.value(QStringLiteral("config")).toObject(), where);
+    if (!config)
+        return Error{config.error()};
+    b.config = *config;
+    for (const QJsonValue &v : o.value(QStringLiteral("vocabulary")).toArray())
+        b.vocabulary.append(v.toString());
+    if (b.vocabulary.size() != b.config.classes)
+        return makeError(QStringLiteral("%1: the vocabulary has %2 names but the model %3 classes")
+                             .arg(where).arg(b.vocabulary.size()).arg(b.config.classes));
+    b.parameters = qint64(o.value(QStringLiteral("parameters")).toDouble());
+    const QJsonObject r = o.value(QStringLiteral("recipe")).toObject();
+    b.recipe.epochs = r.value(QStringLiteral("epochs")).toInt(b.recipe.epochs);
+    b.recipe.learningRate = r.value(QStringLiteral("lr")).toDouble(b.recipe.learningRate);
+    b.recipe.weightDecay = r.value(QStringLiteral("weight_decay")).toDouble(b.recipe.weightDecay);
+    b.recipe.warmupEpochs = r.value(QStringLiteral("warmup_epochs")).toInt(b.recipe.warmupEpochs);
+    b.recipe.labelSmoothing = r.value(QStringLiteral("label_smoothing")).toDouble(b.recipe.labelSmoothing);
+    b.recipe.smoothingWeight = r.value(QStringLiteral("smoothing_weight")).toDouble(b.recipe.smoothingWeight);
+    b.recipe.tau = r.value(QStringLiteral("tau")).toDouble(b.recipe.tau);
+    b.recipe.batchSize = r.value(QStringLiteral("batch_size")).toInt(b.recipe.batchSize);
+    b.recipe.seed = o.value(QStringLiteral("seed")).toString().toULongLong();
+    b.init = o.value(QStringLiteral("init")).toString();
+    b.state = o.value(QStringLiteral("state")).toString(QStringLiteral("complete"));
+    b.data = o.value(QStringLiteral("data")).toObject();
+    b.calibration = o.value(QStringLiteral("calibration")).toObject();
+    for (const QJsonValue &v : o.value(QStringLiteral("history")).toArray()) {
+        const QJsonObject e = v.toObject();
+        EpochRecord rec;
+        rec.epoch = e.value(QStringLiteral("epoch")).toInt();
+        rec.trainLoss = e.value(QStringLiteral("train_loss")).toDouble();
+        rec.learningRate = e.value(QStringLiteral("lr")).toDouble();
+        rec.seconds = e.value(QStringLiteral("seconds")).toDouble();
+        rec.trainAccuracy = e.value(QStringLiteral("train_acc")).toDouble(-1);
+        if (e.contains(QStringLiteral("val")))
+            rec.validation = e.value(QStringLiteral("val")).toObject();
+        b.history.push_back(rec);
+    }
+    return b;
+}
+
+Expected<ModelBundle> ModelBundle::read(const QString &folder)
+{
+    const QString json = QDir(folder).filePath(QStringLiteral("model.json"));
+    if (!QFileInfo(folder).isDir())
+        return makeError(QStringLiteral("%1: model bundle folder not found").arg(folder));
+    auto bytes = readWholeFile(json);
+    if (!bytes)
+        return Error{bytes.error()};
+    QJsonParseError parseError;
+    const QJsonDocument doc = QJsonDocument::fromJson(*bytes, &parseError);
+    if (parseError.error != QJsonParseError::NoError)
+        return makeError(QStringLiteral("%1: invalid JSON at byte %2: %3").arg(json).arg(parseError.offset).arg(parseError.errorString()));
+    auto bundle = fromJson(doc.object(), QFileInfo(folder).absoluteFilePath());
+    if (!bundle)
+        return bundle;
+    if (!QFileInfo::exists(bundle->modelPath()))
+        return makeError(QStringLiteral("%1: the weights are missing").arg(bundle->modelPath()));
+    return bundle;
+}
+
+Expected<void> ModelBundle::writeJson() const
+{
+    return writeFileAtomically(jsonPath(), QJsonDocument(toJson()).toJson(QJsonDocument::Indented));
+}
+
+} // namespace xtas

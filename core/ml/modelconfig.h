@@ -1,0 +1,39 @@
+#pragma once
+// ModelConfig: the architecture of a segmentation model as plain values (no torch), so bundles,
+// the CLI and the GUI can describe and validate models without the torch headers.
+//   mstcnpp: MS-TCN++ (dual-dilated prediction-generation stage + refinement stages)
+//   mstcn:   MS-TCN (v1): every stage a single-stage TCN of dilated residual layers
+//   tcn:     one single-stage TCN
+
+#include "common/expected.h"
+
+#include <QJsonObject>
+#include <QString>
+#include <QStringList>
+
+namespace xtas {
+
+struct ModelConfig {
+    QString arch = QStringLiteral("mstcnpp");
+    int stages = 4;        // prediction generation + refinement stages
+    int layersPG = 14;     // layers of the first stage
+    int layersR = 14;      // layers of every refinement stage
+    int featureMaps = 64;
+    double dropout = 0.6;
+    int featureDim = 192;
+    int classes = 22;
+
+    static QStringList architectures();
+    // The paper's configuration of an architecture (mstcn: 4 stages of 10 layers; tcn: 1 stage).
+    static ModelConfig defaults(const QString &arch);
+
+    // Trainable parameters, computed from the shapes (equals the torch model's count).
+    qint64 parameterCount() const;
+    // Empty when valid, else what is wrong.
+    QString check() const;
+
+    QJsonObject toJson() const;
+    static Expected<ModelConfig> fromJson(const QJsonObject &o, const QString &where);
+};
+
+} // namespace xtas

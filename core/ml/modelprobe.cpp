@@ -1,0 +1,83 @@
+#include "ml/segmentationloss.h"
+#include "ml/segmentationnet.h"
+#include "ml/torchutil.h"
+
+#include "ml/modelprobe.h"
+
+namespace xtas::probe {
+
+qint64 instantiatedParameters(const ModelConfig &config)
+{
+    ml::SegmentationNet net(config);
+    return ml::trainableParameters(*net);
+}
+
+std::vector<std::pair<int, int>> stageShapes(const ModelConfig &config, int frames)
+{
+    torch::InferenceMode guard;
+    ml::SegmentationNet net(config);
+    net->eval();
+    std::vector<std::pair<int, int>> out;
+    for (const torch::Tensor &t : net->forward(torch::randn({1, config.featureDim, frames}), torch::ones({1, 1, frames})))
+        out.emplace_back(int(t.size(1)), int(t.size(2)));
+    return out;
+}
+
+std::vector<FloatMatrix> lastStageLogits(const ModelConfig &config, std::uint64_t seed, const std::vector<FloatMatrix> &features,
+                                         bool batched)
+{
+    torch::InferenceMode guard;
+    torch::manual_seed(seed);
+    ml::SegmentationNet net(config);
+    net->eval();
+    std::vector<FloatMatrix> out;
+    if (!batched) {
+        for (const FloatMatrix &f : features)
+            out.push_back(ml::toMatrix(net->forward(ml::toTensor(f), torch::ones({1, 1, f.cols()})).back()));
+        return out;
+    }
+    std::int64_t T = 0;
+    for (const FloatMatrix &f : features)
+        T = std::max<std::int64_t>(T, f.cols());
+    const std::int64_t B = std::int64_t(features.size());
+    torch::Tensor x = torch::zeros({B, config.featureDim, T});
+    torch::Tensor mask = torch::zeros({B, 1, T});
+    for (std::int64_t b = 0; b < B; ++b) {
+        const std::int64_t t = features[std::size_t(b)].cols();
+        x[b].slice(1, 0, t).copy_(ml::toTensor(features[std::size_t(b)]).squeeze(0));
+        mask[b].slice(1, 0, t).fill_(1.0f);
+    }
+    const torch::Tensor last = net->forward(x, mask).back();
+    for (std::int64_t b = 0; b < B; ++b)
+        out.push_back(ml::toMatrix(last[b].slice(1, 0, features[std::size_t(b)].cols())));
+    return out;
+}
+
+double loss(const std::vector<std::vector<FloatMatrix>> &videoStageLogits, const std::vector<FrameLabels> &targets,
+            const std::vector<float> &classWeights, const TrainRecipe &recipe)
+{
+    torch::NoGradGuard guard;
+    const std::int64_t B = std::int64_t(videoStageLogits.size());
+    const std::size_t stages = videoStageLogits.front().size();
+    const std::int64_t C = videoStageLogits.front().front().rows();
+    std::int64_t T = 0;
+    for (const FrameLabels &y : targets)
+        T = std::max<std::int64_t>(T, std::int64_t(y.size()));
+    std::vector<torch::Tensor> logits(stages);
+    for (std::size_t s = 0; s < stages; ++s)
+        logits[s] = torch::zeros({B, C, T});
+    torch::Tensor y = torch::full({B, T}, -100, torch::kLong);
+    torch::Tensor mask = torch::zeros({B, 1, T});
+    for (std::int64_t b = 0; b < B; ++b) {
+        const std::int64_t t = std::int64_t(targets[std::size_t(b)].size());
+        for (std::size_t s = 0; s < stages; ++s)
+            logits[s][b].slice(1, 0, t).copy_(ml::toTensor(videoStageLogits[std::size_t(b)][s]).squeeze(0));
+        std::vector<std::int64_t> y64(targets[std::size_t(b)].begin(), targets[std::size_t(b)].end());
+        y[b].slice(0, 0, t).copy_(torch::tensor(y64, torch::kLong));
+        mask[b].slice(1, 0, t).fill_(1.0f);
+    }
+    const ml::LossOptions options{recipe.labelSmoothing, recipe.smoothingWeight, recipe.tau};
+    return ml::segmentationLoss(logits, y, mask, torch::tensor(classWeights), options).item<double>();
+}
+
+} // namespace xtas::probe

@@ -1,0 +1,32 @@
+#pragma once
+// Plain-C++ access to a freshly initialised model and to the loss, for tests and benchmarks that
+// must not include torch: parameter counts, per-stage output shapes, batched versus one-by-one
+// inference, and the loss of given logits.
+
+#include "data/npy.h"
+#include "data/segments.h"
+#include "ml/modelconfig.h"
+#include "ml/trainrecipe.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace xtas::probe {
+
+// Parameters of the torch model built from `config` (to compare with ModelConfig::parameterCount).
+qint64 instantiatedParameters(const ModelConfig &config);
+
+// (C, T) of every stage for one sequence of T frames.
+std::vector<std::pair<int, int>> stageShapes(const ModelConfig &config, int frames);
+
+// Last-stage logits (eval mode) of each sequence, computed one by one or as one zero-padded
+// masked batch, from a model initialised with `seed`.
+std::vector<FloatMatrix> lastStageLogits(const ModelConfig &config, std::uint64_t seed,
+                                         const std::vector<FloatMatrix> &features, bool batched);
+
+// The training loss of one video's stage logits ((C, T) each), or of several videos as one
+// padded batch (the mean of the per-video losses).
+double loss(const std::vector<std::vector<FloatMatrix>> &videoStageLogits, const std::vector<FrameLabels> &targets,
+            const std::vector<float> &classWeights, const TrainRecipe &recipe);
+
+} // namespace xtas::probe

@@ -1,0 +1,91 @@
+#include "ml/segmentationnet.h"
+
+namespace xtas::ml {
+
+namespace {
+torch::nn::Conv1d conv(int in, int out, int kernel, int dilation = 1)
+{
+    return torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, kernel).dilation(dilation).padding(dilation * (kernel / 2)));
+}
+} // namespace
+
+DualDilatedLayerImpl::DualDilatedLayerImpl(int maps, int layer, int layers, double dropout)
+{
+    m_down = register_module("conv_dilated_1", conv(maps, maps, 3, 1 << (layers - 1 - layer)));
+    m_up = register_module("conv_dilated_2", conv(maps, maps, 3, 1 << layer));
+    m_fusion = register_module("conv_fusion", conv(2 * maps, maps, 1));
+    m_dropout = register_module("dropout", torch::nn::Dropout(dropout));
+}
+
+torch::Tensor DualDilatedLayerImpl::forward(const torch::Tensor &x, const torch::Tensor &mask)
+{
+    torch::Tensor f = m_fusion(torch::cat({m_down(x), m_up(x)}, 1));
+    f = m_dropout(torch::relu(f));
+    return (x + f) * mask;
+}
+
+DilatedResidualLayerImpl::DilatedResidualLayerImpl(int maps, int dilation, double dropout)
+{
+    m_dilated = register_module("conv_dilated", conv(maps, maps, 3, dilation));
+    m_pointwise = register_module("conv_1x1", conv(maps, maps, 1));
+    m_dropout = register_module("dropout", torch::nn::Dropout(dropout));
+}
+
+torch::Tensor DilatedResidualLayerImpl::forward(const torch::Tensor &x, const torch::Tensor &mask)
+{
+    torch::Tensor f = m_dropout(m_pointwise(torch::relu(m_dilated(x))));
+    return (x + f) * mask;
+}
+
+StageImpl::StageImpl(int inputs, int maps, int classes, int layers, double dropout, bool dualDilated)
+{
+    m_in = register_module("conv_in", conv(inputs, maps, 1));
+    for (int i = 0; i < layers; ++i) {
+        if (dualDilated)
+            m_dual.push_back(register_module("layer" + std::to_string(i), DualDilatedLayer(maps, i, layers, dropout)));
+        else
+            m_residual.push_back(register_module("layer" + std::to_string(i), DilatedResidualLayer(maps, 1 << i, dropout)));
+    }
+    m_out = register_module("conv_out", conv(maps, classes, 1));
+}
+
+torch::Tensor StageImpl::forward(const torch::Tensor &x, const torch::Tensor &mask)
+{
+    torch::Tensor f = m_in(x) * mask;
+    for (auto &layer : m_dual)
+        f = layer(f, mask);
+    for (auto &layer : m_residual)
+        f = layer(f, mask);
+    return m_out(f) * mask;
+}
+
+SegmentationNetImpl::SegmentationNetImpl(const ModelConfig &config) : m_config(config)
+{
+    const bool plusPlus = config.arch == QLatin1String("mstcnpp");
+    m_stages.push_back(register_module("stage0", Stage(config.featureDim, config.featureMaps, config.classes,
+                                                       config.layersPG, config.dropout, plusPlus)));
+    for (int s = 1; s < config.stages; ++s)
+        m_stages.push_back(register_module("stage" + std::to_string(s),
+                                           Stage(config.classes, config.featureMaps, config.classes, config.layersR,
+                                                 config.dropout, false)));
+}
+
+std::vector<torch::Tensor> SegmentationNetImpl::forward(const torch::Tensor &features, const torch::Tensor &mask)
+{
+    std::vector<torch::Tensor> outputs;
+    outputs.push_back(m_stages.front()(features * mask, mask));
+    for (std::size_t s = 1; s < m_stages.size(); ++s)
+        outputs.push_back(m_stages[s](torch::softmax(outputs.back(), 1) * mask, mask));
+    return outputs;
+}
+
+std::int64_t trainableParameters(const torch::nn::Module &module)
+{
+    std::int64_t n = 0;
+    for (const auto &p : module.parameters())
+        if (p.requires_grad())
+            n += p.numel();
+    return n;
+}
+
+} // namespace xtas::ml

@@ -1,0 +1,67 @@
+#pragma once
+// SegmentationNet: MS-TCN++, MS-TCN and the single-stage TCN as one torch module (SPEC.md
+// section 4). Internal to core/ml: includes torch. Every layer output is multiplied by the frame
+// mask, so a zero-padded batch gives the same outputs as each sequence alone.
+// Inputs: features (B, D, T), mask (B, 1, T) of 0/1; output: the logits (B, C, T) of every stage.
+
+#include "ml/modelconfig.h"
+
+#include <torch/torch.h>
+
+#include <vector>
+
+namespace xtas::ml {
+
+// f = (f + dropout(relu(conv1x1(cat(conv3(f, 2^(L-1-i)), conv3(f, 2^i)))))) * mask
+class DualDilatedLayerImpl : public torch::nn::Module {
+public:
+    DualDilatedLayerImpl(int maps, int layer, int layers, double dropout);
+    torch::Tensor forward(const torch::Tensor &x, const torch::Tensor &mask);
+
+private:
+    torch::nn::Conv1d m_down{nullptr}, m_up{nullptr}, m_fusion{nullptr};
+    torch::nn::Dropout m_dropout{nullptr};
+};
+TORCH_MODULE(DualDilatedLayer);
+
+// f = (f + dropout(conv1x1(relu(conv3(f, dilation))))) * mask
+class DilatedResidualLayerImpl : public torch::nn::Module {
+public:
+    DilatedResidualLayerImpl(int maps, int dilation, double dropout);
+    torch::Tensor forward(const torch::Tensor &x, const torch::Tensor &mask);
+
+private:
+    torch::nn::Conv1d m_dilated{nullptr}, m_pointwise{nullptr};
+    torch::nn::Dropout m_dropout{nullptr};
+};
+TORCH_MODULE(DilatedResidualLayer);
+
+// One stage: conv1x1 in, layers, conv1x1 out. `dualDilated` selects the MS-TCN++ PG layers.
+class StageImpl : public torch::nn::Module {
+public:
+    StageImpl(int inputs, int maps, int classes, int layers, double dropout, bool dualDilated);
+    torch::Tensor forward(const torch::Tensor &x, const torch::Tensor &mask);
+
+private:
+    torch::nn::Conv1d m_in{nullptr}, m_out{nullptr};
+    std::vector<DualDilatedLayer> m_dual;
+    std::vector<DilatedResidualLayer> m_residual;
+};
+TORCH_MODULE(Stage);
+
+class SegmentationNetImpl : public torch::nn::Module {
+public:
+    explicit SegmentationNetImpl(const ModelConfig &config);
+    std::vector<torch::Tensor> forward(const torch::Tensor &features, const torch::Tensor &mask);
+    const ModelConfig &config() const { return m_config; }
+
+private:
+    ModelConfig m_config;
+    std::vector<Stage> m_stages;
+};
+TORCH_MODULE(SegmentationNet);
+
+// Trainable parameters of a module.
+std::int64_t trainableParameters(const torch::nn::Module &module);
+
+} // namespace xtas::ml

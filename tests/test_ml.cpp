@@ -1,0 +1,359 @@
+// Segmentation models and training through the plain core/ml API: shapes and parameter counts,
+// mask invariance, the loss on a hand-computed case, determinism, resumption, bundles, overfitting.
+#include "common/random.h"
+#include "ml/modelprobe.h"
+#include "ml/segmenter.h"
+#include "ml/trainer.h"
+#include "synth/featuregenerator.h"
+#include "synth/taskgrammar.h"
+#include "testutil.h"
+
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include <cmath>
+
+using namespace xtas;
+
+namespace {
+
+ModelConfig tiny(const QString &arch = QStringLiteral("mstcnpp"))
+{
+    ModelConfig c = ModelConfig::defaults(arch);
+    c.stages = arch == QLatin1String("tcn") ? 1 : 2;
+    c.layersPG = 4;
+    c.layersR = 3;
+    c.featureMaps = 16;
+    c.featureDim = 24;
+    c.classes = 5;
+    c.dropout = 0.3;
+    return c;
+}
+
+FloatMatrix randomFeatures(int D, int T, std::uint64_t seed)
+{
+    Rng rng(seed);
+    FloatMatrix m(D, T);
+    float *d = m.mutableData();
+    for (int i = 0; i < D * T; ++i)
+        d[i] = float(rng.normal());
+    return m;
+}
+
+double maxAbsDiff(const FloatMatrix &a, const FloatMatrix &b)
+{
+    double m = 0;
+    for (int i = 0; i < a.rows() * a.cols(); ++i)
+        m = std::max(m, double(std::abs(a.data()[i] - b.data()[i])));
+    return m;
+}
+
+// A small synthetic training set from the project's generator (features 24-d, 5 classes).
+TrainingSet smallSet(int videos, std::uint64_t seed, int classes = 5)
+{
+    TrainingSet set;
+    for (int v = 0; v < videos; ++v) {
+        FrameLabels y;
+        Rng rng(deriveSeed(seed, std::uint64_t(v)));
+        while (y.size() < 160) {
+            const int label = rng.below(classes), len = 15 + rng.below(30);
+            y.insert(y.end(), std::size_t(len), label);
+        }
+        FloatMatrix x(24, int(y.size()));
+        float *d = x.mutableData();
+        for (int t = 0; t < int(y.size()); ++t)
+            for (int k = 0; k < 24; ++k)
+                d[std::int64_t(k) * x.cols() + t] = float((k % classes == y[std::size_t(t)] ? 1.5 : 0.0) + 0.7 * rng.normal());
+        set.names.append(QStringLiteral("v%1").arg(v));
+        set.features.push_back(x);
+        set.labels.push_back(y);
+    }
+    return set;
+}
+
+Vocabulary fiveClasses() { return Vocabulary({QStringLiteral("a"), QStringLiteral("b"), QStringLiteral("c"), QStringLiteral("d"), QStringLiteral("e")}); }
+
+} // namespace
+
+class TestMl : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void initTestCase() { setTorchThreads(2); }
+
+    void parameterCountsAndShapes_data()
+    {
+        QTest::addColumn<QString>("arch");
+        QTest::newRow("mstcnpp") << QStringLiteral("mstcnpp");
+        QTest::newRow("mstcn") << QStringLiteral("mstcn");
+        QTest::newRow("tcn") << QStringLiteral("tcn");
+    }
+    void parameterCountsAndShapes()
+    {
+        QFETCH(QString, arch);
+        const ModelConfig paper = ModelConfig::defaults(arch);
+        QCOMPARE(probe::instantiatedParameters(paper), paper.parameterCount());
+        const ModelConfig c = tiny(arch);
+        QCOMPARE(probe::instantiatedParameters(c), c.parameterCount());
+        const auto shapes = probe::stageShapes(c, 37);
+        QCOMPARE(int(shapes.size()), c.stages);
+        for (const auto &[classes, frames] : shapes) {
+            QCOMPARE(classes, 5);
+            QCOMPARE(frames, 37);
+        }
+    }
+
+    void paperConfiguration()
+    {
+        const ModelConfig c = ModelConfig::defaults(QStringLiteral("mstcnpp"));
+        QCOMPARE(c.stages, 4);
+        QCOMPARE(c.layersPG, 14);
+        QCOMPARE(c.featureMaps, 64);
+        QCOMPARE(c.dropout, 0.6);
+        // conv1x1 in + 14 x (2 dilated conv3 + fusion) + conv1x1 out, then 3 x (in + 14 x (conv3 + conv1x1) + out).
+        QCOMPARE(c.parameterCount(), qint64(1177432));
+        QVERIFY(!ModelConfig{QStringLiteral("lstm")}.check().isEmpty());
+    }
+
+    void paddedBatchEqualsOneByOne()
+    {
+        const ModelConfig c = tiny();
+        const std::vector<FloatMatrix> x{randomFeatures(24, 50, 1), randomFeatures(24, 23, 2), randomFeatures(24, 7, 3)};
+        const auto single = probe::lastStageLogits(c, 9, x, false);
+        const auto batched = probe::lastStageLogits(c, 9, x, true);
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            QCOMPARE(batched[i].cols(), x[i].cols());
+            QVERIFY2(maxAbsDiff(single[i], batched[i]) < 1e-5, qPrintable(QString::number(maxAbsDiff(single[i], batched[i]))));
+        }
+    }
+
+    void lossByHand()
+    {
+        // One stage, 2 classes, 3 frames; weights 1 and 3; eps 0.1, lambda 0.15, tau 4.
+        FloatMatrix z(2, 3);
+        const float values[2][3] = {{0.0f, 2.0f, -3.0f}, {0.0f, 0.0f, 3.0f}};
+        for (int c = 0; c < 2; ++c)
+            for (int t = 0; t < 3; ++t)
+                z.set(c, t, values[c][t]);
+        const FrameLabels y{1, 0, 1};
+        const std::vector<float> w{1.0f, 3.0f};
+        TrainRecipe r;
+        // Independent computation of the formula in SPEC.md section 5.
+        double ce = 0, weightSum = 0, smooth = 0;
+        std::vector<std::array<double, 2>> logp(3);
+        for (int t = 0; t < 3; ++t) {
+            const double a = values[0][t], b = values[1][t], m = std::max(a, b);
+            const double lse = m + std::log(std::exp(a - m) + std::exp(b - m));
+            logp[std::size_t(t)] = {a - lse, b - lse};
+        }
+        for (int t = 0; t < 3; ++t) {
+            const int yt = y[std::size_t(t)];
+            ce += 0.9 * w[std::size_t(yt)] * -logp[std::size_t(t)][std::size_t(yt)] +
+                  0.1 / 2.0 * (w[0] * -logp[std::size_t(t)][0] + w[1] * -logp[std::size_t(t)][1]);
+            weightSum += w[std::size_t(yt)];
+        }
+        for (int t = 1; t < 3; ++t)
+            for (int c = 0; c < 2; ++c) {
+                const double d = logp[std::size_t(t)][std::size_t(c)] - logp[std::size_t(t - 1)][std::size_t(c)];
+                smooth += std::min(d * d, 16.0);
+            }
+        const double expected = ce / weightSum + 0.15 * smooth / (2.0 * 2.0);
+        const double got = probe::loss({{z}}, {y}, w, r);
+        QVERIFY2(std::abs(got - expected) < 1e-5, qPrintable(QStringLiteral("%1 vs %2").arg(got).arg(expected)));
+        // Two stages: the sum.
+        QVERIFY(std::abs(probe::loss({{z, z}}, {y}, w, r) - 2 * expected) < 1e-5);
+        // The clamp: a jump of log-probabilities beyond tau is capped at tau^2.
+        FloatMatrix jump(2, 2);
+        jump.set(0, 0, 30.0f);
+        jump.set(1, 1, 30.0f);
+        const double capped = probe::loss({{jump}}, {{0, 1}}, {1.0f, 1.0f}, r);
+        const double ceJump = (0.9 * 0 + 0.05 * 30) * 2 / 2; // -log p ~ 0 for the true class, ~30 for the other
+        QVERIFY2(std::abs(capped - (ceJump + 0.15 * 16.0 * 2 / 2)) < 1e-3, qPrintable(QString::number(capped)));
+    }
+
+    void paddedBatchLossIsTheMeanOfVideoLosses()
+    {
+        const FloatMatrix a = randomFeatures(5, 30, 4), b = randomFeatures(5, 12, 5);
+        const FrameLabels ya(30, 2), yb(12, 4);
+        const std::vector<float> w{1, 2, 0.5f, 1, 1.5f};
+        TrainRecipe r;
+        const double la = probe::loss({{a}}, {ya}, w, r), lb = probe::loss({{b}}, {yb}, w, r);
+        const double both = probe::loss({{a}, {b}}, {ya, yb}, w, r);
+        QVERIFY2(std::abs(both - (la + lb) / 2) < 1e-5, qPrintable(QStringLiteral("%1 vs %2").arg(both).arg((la + lb) / 2)));
+    }
+
+    void learningRateSchedule()
+    {
+        TrainRecipe r;
+        QCOMPARE(r.learningRateAt(0), 1e-4);
+        QCOMPARE(r.learningRateAt(4), 5e-4);
+        QCOMPARE(r.learningRateAt(5), 5e-4);
+        QVERIFY(std::abs(r.learningRateAt(52) - 5e-4 * 0.5 * (1 + std::cos(M_PI * 47.0 / 95.0))) < 1e-15);
+        QVERIFY(r.learningRateAt(99) < 2e-6);
+        QVERIFY(r.learningRateAt(99) > 0);
+    }
+
+    void sameSeedSameRunAndResumeIsExact()
+    {
+        QTemporaryDir dir;
+        const TrainingSet train = smallSet(3, 1), val = smallSet(1, 2);
+        TrainOptions o;
+        o.config = tiny();
+        o.recipe.epochs = 4;
+        o.recipe.warmupEpochs = 1;
+        o.recipe.seed = 7;
+        o.outDir = dir.filePath(QStringLiteral("a"));
+        auto a = trainModel(train, &val, fiveClasses(), o);
+        QVERIFY2(a.ok(), qPrintable(a.error()));
+        o.outDir = dir.filePath(QStringLiteral("b"));
+        auto b = trainModel(train, &val, fiveClasses(), o);
+        QVERIFY(b.ok());
+        for (int e = 0; e < 4; ++e)
+            QCOMPARE(a->history[std::size_t(e)].trainLoss, b->history[std::size_t(e)].trainLoss);
+        QVERIFY(a->history[0].validation.has_value());
+        QCOMPARE(a->state, QStringLiteral("complete"));
+        QVERIFY(!QFileInfo::exists(a->optimizerPath()));
+
+        // Interrupt during epoch 3, resume: the same losses and weights as the straight run.
+        o.outDir = dir.filePath(QStringLiteral("c"));
+        std::atomic<bool> cancel{false};
+        auto interrupted = trainModel(train, &val, fiveClasses(), o, [&](const TrainProgress &p) {
+            if (p.record && p.epoch == 2)
+                cancel = true;
+        }, &cancel);
+        QVERIFY(!interrupted.ok());
+        QVERIFY2(interrupted.error().contains(QStringLiteral("resume with --resume")), qPrintable(interrupted.error()));
+        auto partial = ModelBundle::read(o.outDir);
+        QVERIFY2(partial.ok(), qPrintable(partial.error()));
+        QCOMPARE(partial->state, QStringLiteral("interrupted"));
+        QCOMPARE(int(partial->history.size()), 2);
+        o.resume = true;
+        auto resumed = trainModel(train, &val, fiveClasses(), o);
+        QVERIFY2(resumed.ok(), qPrintable(resumed.error()));
+        QCOMPARE(int(resumed->history.size()), 4);
+        for (int e = 0; e < 4; ++e)
+            QCOMPARE(resumed->history[std::size_t(e)].trainLoss, a->history[std::size_t(e)].trainLoss);
+        auto sa = Segmenter::load(dir.filePath(QStringLiteral("a")));
+        auto sc = Segmenter::load(dir.filePath(QStringLiteral("c")));
+        QVERIFY(sa.ok() && sc.ok());
+        QCOMPARE(maxAbsDiff(*sa->logits(val.features[0]), *sc->logits(val.features[0])), 0.0);
+        // Another seed is another run; an existing bundle is not overwritten.
+        o.resume = false;
+        o.recipe.seed = 8;
+        QVERIFY(!trainModel(train, &val, fiveClasses(), o).ok());
+        o.outDir = dir.filePath(QStringLiteral("d"));
+        QVERIFY(trainModel(train, &val, fiveClasses(), o)->history[0].trainLoss != a->history[0].trainLoss);
+    }
+
+    void bundleRoundTripAndFineTuning()
+    {
+        QTemporaryDir dir;
+        const TrainingSet train = smallSet(2, 3);
+        TrainOptions o;
+        o.config = tiny(QStringLiteral("mstcn"));
+        o.recipe.epochs = 2;
+        o.recipe.warmupEpochs = 1;
+        o.outDir = dir.filePath(QStringLiteral("src"));
+        o.data = {{QStringLiteral("split"), QStringLiteral("x")}};
+        auto src = trainModel(train, nullptr, fiveClasses(), o);
+        QVERIFY(src.ok());
+        auto read = ModelBundle::read(o.outDir);
+        QVERIFY(read.ok());
+        QCOMPARE(read->toJson(), src->toJson());
+        QCOMPARE(read->parameters, o.config.parameterCount());
+        QCOMPARE(read->vocabulary, fiveClasses().names());
+        QCOMPARE(read->config.arch, QStringLiteral("mstcn"));
+        QVERIFY(read->init.isEmpty());
+        QCOMPARE(read->history[1].epoch, 2);
+        QVERIFY(read->history[1].seconds > 0);
+        // Fine-tuning starts from the source weights (its first epoch's loss is lower than the
+        // source's first) and records where it came from; the architecture comes from the source.
+        TrainOptions ft = o;
+        ft.config = tiny(); // ignored
+        ft.initBundle = o.outDir;
+        ft.outDir = dir.filePath(QStringLiteral("ft"));
+        auto tuned = trainModel(train, nullptr, fiveClasses(), ft);
+        QVERIFY2(tuned.ok(), qPrintable(tuned.error()));
+        QCOMPARE(tuned->init, src->folder);
+        QCOMPARE(tuned->config.arch, QStringLiteral("mstcn"));
+        QVERIFY(tuned->history[0].trainLoss < src->history[0].trainLoss);
+        // A vocabulary that differs from the source bundle's is refused.
+        ft.outDir = dir.filePath(QStringLiteral("ft2"));
+        auto other = trainModel(train, nullptr, Vocabulary({QStringLiteral("a"), QStringLiteral("b"), QStringLiteral("c"), QStringLiteral("d"), QStringLiteral("z")}), ft);
+        QVERIFY(!other.ok());
+        QVERIFY2(other.error().contains(QStringLiteral("vocabulary differs")), qPrintable(other.error()));
+    }
+
+    void badBundlesAndInputs()
+    {
+        QTemporaryDir dir;
+        const TrainingSet train = smallSet(1, 4);
+        TrainOptions o;
+        o.config = tiny();
+        o.recipe.epochs = 1;
+        o.outDir = dir.filePath(QStringLiteral("m"));
+        QVERIFY(trainModel(train, nullptr, fiveClasses(), o).ok());
+        auto good = Segmenter::load(o.outDir);
+        QVERIFY(good.ok());
+        auto wrongDim = good->logits(randomFeatures(23, 10, 1), QStringLiteral("s1"));
+        QVERIFY(!wrongDim.ok());
+        QVERIFY2(wrongDim.error().contains(QStringLiteral("s1: feature dimension 23, but the model")), qPrintable(wrongDim.error()));
+        QVERIFY(good->vocabularyMismatch(fiveClasses().names()).isEmpty());
+        QVERIFY(good->vocabularyMismatch({QStringLiteral("a")}).contains(QStringLiteral("the model has 5 classes, the dataset 1")));
+
+        // A corrupt model.pt is an error naming it, never a crash.
+        test::writeFile(o.outDir + QStringLiteral("/model.pt"), "garbage");
+        auto corrupt = Segmenter::load(o.outDir);
+        QVERIFY(!corrupt.ok());
+        QVERIFY2(corrupt.error().contains(QStringLiteral("model.pt: cannot read the weights")), qPrintable(corrupt.error()));
+        // Weights of another architecture (a bundle whose model.json says otherwise).
+        const QString other = dir.filePath(QStringLiteral("other"));
+        o.outDir = other;
+        o.config.featureMaps = 8;
+        QVERIFY(trainModel(train, nullptr, fiveClasses(), o).ok());
+        QFile::remove(dir.filePath(QStringLiteral("m/model.pt")));
+        QFile::copy(other + QStringLiteral("/model.pt"), dir.filePath(QStringLiteral("m/model.pt")));
+        auto mismatch = Segmenter::load(dir.filePath(QStringLiteral("m")));
+        QVERIFY(!mismatch.ok());
+        QVERIFY2(mismatch.error().contains(QStringLiteral("do not fit the architecture")), qPrintable(mismatch.error()));
+        QFile::remove(dir.filePath(QStringLiteral("m/model.pt")));
+        QVERIFY(Segmenter::load(dir.filePath(QStringLiteral("m"))).error().contains(QStringLiteral("the weights are missing")));
+        test::writeFile(dir.filePath(QStringLiteral("m/model.json")), "{");
+        QVERIFY(Segmenter::load(dir.filePath(QStringLiteral("m"))).error().contains(QStringLiteral("model.json: invalid JSON")));
+        // Training data that does not fit.
+        o.outDir = dir.filePath(QStringLiteral("x"));
+        o.config.featureDim = 30;
+        auto dim = trainModel(train, nullptr, fiveClasses(), o);
+        QVERIFY(!dim.ok());
+        QVERIFY2(dim.error().contains(QStringLiteral("dimension 24, the model expects 30")), qPrintable(dim.error()));
+        QVERIFY(trainModel(TrainingSet{}, nullptr, fiveClasses(), o).error().contains(QStringLiteral("training set is empty")));
+    }
+
+    void smallModelOverfitsAShortSequence()
+    {
+        // One 160-frame synthetic sequence, a small MS-TCN++, no dropout: >= 95% frame accuracy.
+        QTemporaryDir dir;
+        const TrainingSet one = smallSet(1, 11);
+        TrainOptions o;
+        o.config = tiny();
+        o.config.dropout = 0.0;
+        o.config.featureMaps = 32;
+        o.recipe.epochs = 150;
+        o.recipe.learningRate = 5e-3;
+        o.recipe.warmupEpochs = 5;
+        o.outDir = dir.filePath(QStringLiteral("fit"));
+        auto b = trainModel(one, nullptr, fiveClasses(), o);
+        QVERIFY2(b.ok(), qPrintable(b.error()));
+        auto s = Segmenter::load(o.outDir);
+        QVERIFY(s.ok());
+        const FrameLabels pred = Segmenter::argmax(*s->logits(one.features[0]));
+        int correct = 0;
+        for (std::size_t t = 0; t < pred.size(); ++t)
+            correct += pred[t] == one.labels[0][t];
+        const double acc = double(correct) / double(pred.size());
+        qInfo("overfit accuracy %.3f after %d epochs (loss %.4f -> %.4f)", acc, o.recipe.epochs, b->history.front().trainLoss, b->history.back().trainLoss);
+        QVERIFY(acc >= 0.95);
+    }
+};
+
+QTEST_GUILESS_MAIN(TestMl)
+#include "test_ml.moc"
