@@ -8,6 +8,7 @@ add_executable(xtas
   xtas/cmd_score.cpp
   xtas/cmd_train.cpp
   xtas/cmd_predict.cpp
+  xtas/cmd_experiment.cpp
 )
 target_link_libraries(xtas PRIVATE xtas_ml)
 target_compile_definitions(xtas PRIVATE XTAS_VERSION="${PROJECT_VERSION}")

@@ -1,4 +1,12 @@
-# Benchmarks (Google Benchmark). Run them by hand; they are not part of ctest.
+# Benchmarks. Run them by hand; they are not part of ctest.
+# The engine against plain PyTorch (bench/mstcn_pytorch.py on /usr/bin/python3).
+add_executable(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE xtas_ml)
+target_compile_definitions(bench_engine PRIVATE XTAS_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_options(bench_engine PRIVATE ${XTAS_WARNING_FLAGS})
+
+
+# Data-layer benchmarks (Google Benchmark).
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
   message(STATUS "Google Benchmark not found: bench/ is skipped (apt install libbenchmark-dev)")

@@ -1,6 +1,7 @@
 // Data-layer benchmarks: .npy reading (mapped and converted), label parsing, segment building,
 // and the full synthetic dataset without videos. Run: build/release/bench/bench_data
 #include "data/labelfile.h"
+#include "eval/folderscoring.h"
 #include "data/npy.h"
 #include "data/segments.h"
 #include "synth/synthesizer.h"
@@ -73,6 +74,43 @@ void BM_SegmentsFromLabels(benchmark::State &state)
     state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 BENCHMARK(BM_SegmentsFromLabels)->Arg(580000);
+
+// `xtas score` at 50Salads scale: 50 videos, ~580k frames, 19 classes, predictions with
+// over-segmentation noise; reading the files included.
+void BM_ScoreFolders50Salads(benchmark::State &state)
+{
+    QTemporaryDir dir;
+    QStringList names;
+    for (int c = 0; c < 19; ++c)
+        names.append(QStringLiteral("action_%1").arg(c));
+    const Vocabulary v(names);
+    (void)v.writeMapping(dir.filePath(QStringLiteral("mapping.txt")));
+    std::uint32_t rng = 7;
+    for (int video = 0; video < 50; ++video) {
+        FrameLabels gt, pred;
+        while (gt.size() < 11600) {
+            rng = rng * 1664525u + 1013904223u;
+            gt.insert(gt.end(), 300 + (rng >> 22), int((rng >> 8) % 19));
+        }
+        gt.resize(11600);
+        pred = gt;
+        for (std::size_t t = 0; t + 40 < pred.size(); t += 997)
+            std::fill(pred.begin() + std::ptrdiff_t(t), pred.begin() + std::ptrdiff_t(t + 40), int(t % 19));
+        (void)writeLabelFile(dir.filePath(QStringLiteral("groundTruth/v%1.txt").arg(video)), gt, v);
+        (void)writeResultsFile(dir.filePath(QStringLiteral("pred/v%1").arg(video)), pred, v);
+    }
+    FolderScoringOptions o;
+    o.groundTruthDir = dir.filePath(QStringLiteral("groundTruth"));
+    o.predictionDir = dir.filePath(QStringLiteral("pred"));
+    for (auto _ : state) {
+        auto r = scoreFolders(o);
+        if (!r)
+            state.SkipWithError(qPrintable(r.error()));
+        benchmark::DoNotOptimize(r->total.edit);
+    }
+    state.SetItemsProcessed(state.iterations() * 50 * 11600);
+}
+BENCHMARK(BM_ScoreFolders50Salads)->Unit(benchmark::kMillisecond);
 
 // The whole paper-shaped synthetic dataset (141 streams) without videos, on all cores.
 void BM_SynthFullNoVideo(benchmark::State &state)

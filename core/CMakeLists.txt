@@ -14,6 +14,7 @@ add_library(xtas_core STATIC
   data/validator.h data/validator.cpp
   eval/metrics.h eval/metrics.cpp
   eval/folderscoring.h eval/folderscoring.cpp
+  eval/seedstats.h
   media/videoprobe.h media/videoprobe.cpp
   media/videoframereader.h media/videoframereader.cpp
   synth/synthconfig.h synth/synthconfig.cpp
@@ -42,6 +43,7 @@ add_library(xtas_ml STATIC
   ml/segmentationloss.h ml/segmentationloss.cpp
   ml/torchutil.h ml/torchutil.cpp
   ml/modelprobe.h ml/modelprobe.cpp
+  experiments/transferexperiment.h experiments/transferexperiment.cpp
 )
 target_link_libraries(xtas_ml PUBLIC xtas_core PRIVATE ${TORCH_LIBRARIES})
 target_compile_options(xtas_ml PRIVATE ${XTAS_WARNING_FLAGS})

@@ -9,20 +9,8 @@
 
 namespace {
 
-struct Run {
-    int code = -1;
-    QString out;
-    QString err;
-};
-
-Run runXtas(const QStringList &args)
-{
-    QProcess p;
-    p.start(QStringLiteral(XTAS_BIN), args);
-    p.waitForFinished(300000);
-    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromUtf8(p.readAllStandardOutput()),
-            QString::fromUtf8(p.readAllStandardError())};
-}
+using xtas::test::Run;
+using xtas::test::runXtas;
 
 const QStringList kSmall{QStringLiteral("--no-video"), QStringLiteral("--hand-train"), QStringLiteral("2"),
                          QStringLiteral("--hand-val"), QStringLiteral("1"), QStringLiteral("--robot-train"), QStringLiteral("1"),

@@ -5,6 +5,7 @@
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
+#include <QProcess>
 #include <QString>
 #include <QtTest>
 
@@ -31,6 +32,22 @@ inline QByteArray readFile(const QString &path)
     if (!f.open(QIODevice::ReadOnly))
         return QByteArray();
     return f.readAll();
+}
+
+// One run of the built xtas program.
+struct Run {
+    int code = -1;
+    QString out;
+    QString err;
+};
+
+inline Run runXtas(const QStringList &args)
+{
+    QProcess p;
+    p.start(QStringLiteral(XTAS_BIN), args);
+    p.waitForFinished(600000);
+    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromUtf8(p.readAllStandardOutput()),
+            QString::fromUtf8(p.readAllStandardError())};
 }
 
 } // namespace xtas::test

@@ -13,5 +13,6 @@ int runScore(const QStringList &args);
 int runTrain(const QStringList &args);
 int runPredict(const QStringList &args);
 int runEval(const QStringList &args);
+int runExperiment(const QStringList &args);
 
 } // namespace xtas::cli

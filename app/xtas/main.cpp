@@ -19,6 +19,7 @@ int main(int argc, char **argv)
         {QStringLiteral("train"), {xtas::cli::runTrain, QStringLiteral("train a segmentation model (MS-TCN++, MS-TCN, TCN)")}},
         {QStringLiteral("predict"), {xtas::cli::runPredict, QStringLiteral("write per-stream logits and labels of a model on a split")}},
         {QStringLiteral("eval"), {xtas::cli::runEval, QStringLiteral("score a model on a split")}},
+        {QStringLiteral("experiment"), {xtas::cli::runExperiment, QStringLiteral("reproduce a table of the paper (transfer)")}},
         {QStringLiteral("score"), {xtas::cli::runScore, QStringLiteral("score prediction files against ground truth (MS-TCN metrics)")}},
     };
     const QStringList args = QCoreApplication::arguments();

@@ -1,0 +1,83 @@
+#include "cliutil.h"
+#include "commands.h"
+
+#include "experiments/transferexperiment.h"
+#include "ml/trainer.h"
+
+#include <QCoreApplication>
+
+namespace xtas::cli {
+
+namespace {
+
+int runTransfer(const QStringList &args)
+{
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral(
+        "The paper's Table 2 on the robot test split: Hand-Only (zero-shot), Robot-Only and Human-to-Robot\n"
+        "(hand pretraining + fine-tuning), mean +- std over seeds, written to DIR/transfer.{md,csv,json} with the\n"
+        "exact commands of every run. Rerunning in the same DIR reuses finished runs and resumes interrupted ones."));
+    parser.addHelpOption();
+    parser.addOption({QStringLiteral("data"), QStringLiteral("Dataset folder (hand_train/val, robot_train/val/test splits)."), QStringLiteral("DS")});
+    parser.addOption({QStringLiteral("seeds"), QStringLiteral("Comma-separated seeds (42,123,456)."), QStringLiteral("LIST")});
+    parser.addOption({QStringLiteral("epochs"), QStringLiteral("Epochs of every run (100)."), QStringLiteral("N")});
+    parser.addOption({QStringLiteral("batch"), QStringLiteral("Videos per step (1)."), QStringLiteral("N")});
+    parser.addOption({QStringLiteral("arch"), QStringLiteral("Architecture (mstcnpp)."), QStringLiteral("A")});
+    parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
+    parser.addOption({QStringLiteral("out"), QStringLiteral("Output folder."), QStringLiteral("DIR")});
+    if (auto code = parseArguments(parser, args, QStringLiteral("experiment transfer")))
+        return *code;
+    if (!parser.isSet(QStringLiteral("data")) || !parser.isSet(QStringLiteral("out")))
+        return usageError(parser, QStringLiteral("experiment transfer"), QStringLiteral("--data DS and --out DIR are required"));
+    TransferOptions o;
+    o.dataset = parser.value(QStringLiteral("data"));
+    o.outDir = parser.value(QStringLiteral("out"));
+    if (parser.isSet(QStringLiteral("seeds"))) {
+        o.seeds.clear();
+        for (const QString &s : parser.value(QStringLiteral("seeds")).split(QLatin1Char(','), Qt::SkipEmptyParts)) {
+            bool ok = false;
+            o.seeds.push_back(s.trimmed().toULongLong(&ok));
+            if (!ok)
+                return usageError(parser, QStringLiteral("experiment transfer"), QStringLiteral("--seeds: \"%1\" is not a seed").arg(s));
+        }
+        if (o.seeds.empty())
+            return usageError(parser, QStringLiteral("experiment transfer"), QStringLiteral("--seeds: no seed given"));
+    }
+    const QString arch = parser.isSet(QStringLiteral("arch")) ? parser.value(QStringLiteral("arch")) : QStringLiteral("mstcnpp");
+    if (!ModelConfig::architectures().contains(arch))
+        return usageError(parser, QStringLiteral("experiment transfer"), QStringLiteral("--arch: unknown architecture"));
+    o.config = ModelConfig::defaults(arch);
+    int threads = 0;
+    if (!intOption(parser, QStringLiteral("epochs"), 1, 100000, &o.epochs) || !intOption(parser, QStringLiteral("batch"), 1, 1024, &o.batchSize) ||
+        !intOption(parser, QStringLiteral("threads"), 1, 1024, &threads))
+        return 2;
+    o.commandLine = QStringLiteral("xtas ") + QCoreApplication::arguments().mid(1).join(QLatin1Char(' '));
+    const int used = setTorchThreads(threads);
+    installInterruptHandler();
+    err() << "xtas experiment transfer: " << o.seeds.size() << " seeds x 3 runs, " << o.epochs << " epochs, " << used << " threads\n";
+    err().flush();
+    auto report = runTransferExperiment(o, [](const QString &line) {
+        err() << line << "\n";
+        err().flush();
+    }, &interruptFlag());
+    if (!report) {
+        err() << "xtas experiment transfer: " << report.error() << "\n";
+        return interruptFlag().load() ? 130 : 1;
+    }
+    out() << report->markdown;
+    out().flush();
+    return 0;
+}
+
+} // namespace
+
+int runExperiment(const QStringList &args)
+{
+    const QString which = args.value(1);
+    if (which == QLatin1String("transfer"))
+        return runTransfer(args.mid(1));
+    err() << "xtas experiment: expected an experiment name: transfer\n";
+    return 2;
+}
+
+} // namespace xtas::cli

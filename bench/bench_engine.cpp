@@ -1,0 +1,133 @@
+// The engine against plain PyTorch, side by side in one run on the same data and threads:
+// training throughput (frames per second of an epoch, batch of 1 video, the paper's MS-TCN++
+// 4 x 14 layers x 64 maps) and inference (ms per 10k frames). Also the project's batched training
+// (4 videos per step, masked), which changes the optimisation trajectory and is an option.
+// Run: build/release/bench/bench_engine [THREADS] [VIDEOS] [FRAMES]
+#include "common/random.h"
+#include "data/npy.h"
+#include "ml/segmenter.h"
+#include "ml/trainer.h"
+
+#include <QCoreApplication>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+
+#include <cstdio>
+
+using namespace xtas;
+
+namespace {
+
+QString cpuModel()
+{
+    QFile f(QStringLiteral("/proc/cpuinfo"));
+    if (f.open(QIODevice::ReadOnly))
+        for (const QByteArray &line : f.readAll().split('\n'))
+            if (line.startsWith("model name"))
+                return QString::fromUtf8(line.mid(line.indexOf(':') + 1).trimmed());
+    return QStringLiteral("unknown CPU");
+}
+
+FloatMatrix features(int D, int T, Rng &rng)
+{
+    FloatMatrix m(D, T);
+    float *d = m.mutableData();
+    for (qint64 i = 0; i < qint64(D) * T; ++i)
+        d[i] = float(rng.normal());
+    return m;
+}
+
+double trainFramesPerSecond(const TrainingSet &set, int batch, const QString &dir, int epochs)
+{
+    TrainOptions o;
+    o.config = ModelConfig::defaults(QStringLiteral("mstcnpp"));
+    o.config.featureDim = set.featureDim();
+    o.recipe.epochs = epochs;
+    o.recipe.warmupEpochs = 1;
+    o.recipe.batchSize = batch;
+    o.outDir = dir;
+    QStringList names;
+    for (int c = 0; c < 22; ++c)
+        names.append(QStringLiteral("c%1").arg(c));
+    auto b = trainModel(set, nullptr, Vocabulary(names), o);
+    if (!b) {
+        std::fprintf(stderr, "%s\n", qPrintable(b.error()));
+        return 0;
+    }
+    double best = 1e30;
+    for (const EpochRecord &e : b->history)
+        best = std::min(best, e.seconds);
+    return double(set.frames()) / best;
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    QCoreApplication app(argc, argv);
+    const QStringList args = app.arguments();
+    const int threads = setTorchThreads(args.value(1).toInt());
+    const int videos = args.size() > 2 ? args[2].toInt() : 8;
+    const int frames = args.size() > 3 ? args[3].toInt() : 2000;
+    const int epochs = 2;
+    QTemporaryDir dir;
+    Rng rng(1);
+    TrainingSet set;
+    for (int v = 0; v < videos; ++v) {
+        set.names.append(QStringLiteral("v%1").arg(v));
+        set.features.push_back(features(192, frames, rng));
+        FrameLabels y(static_cast<std::size_t>(frames));
+        for (int t = 0; t < frames; ++t)
+            y[std::size_t(t)] = (t / 90 + v) % 22;
+        set.labels.push_back(y);
+        (void)writeNpy(dir.filePath(QStringLiteral("x%1.npy").arg(v)), set.features.back());
+        FloatMatrix ym(1, frames);
+        for (int t = 0; t < frames; ++t)
+            ym.set(0, t, float(y[std::size_t(t)]));
+        (void)writeNpy(dir.filePath(QStringLiteral("y%1.npy").arg(v)), ym);
+    }
+    const FloatMatrix infer = features(192, 10000, rng);
+    (void)writeNpy(dir.filePath(QStringLiteral("infer.npy")), infer);
+    QFile meta(dir.filePath(QStringLiteral("meta.json")));
+    meta.open(QIODevice::WriteOnly);
+    meta.write(QJsonDocument(QJsonObject{{QStringLiteral("videos"), videos}, {QStringLiteral("dim"), 192}, {QStringLiteral("classes"), 22}}).toJson());
+    meta.close();
+
+    std::printf("machine: %d threads of %s; data: %d videos x %d frames, 192-d, 22 classes; MS-TCN++ 4x14x64\n",
+                threads, qPrintable(cpuModel()), videos, frames);
+    const double xtasTrain = trainFramesPerSecond(set, 1, dir.filePath(QStringLiteral("b1")), epochs);
+    const double xtasTrainBatched = trainFramesPerSecond(set, 4, dir.filePath(QStringLiteral("b4")), epochs);
+    auto model = Segmenter::load(dir.filePath(QStringLiteral("b1")));
+    (void)model->logits(infer);
+    double best = 1e30;
+    for (int r = 0; r < 5; ++r) {
+        QElapsedTimer t;
+        t.start();
+        (void)model->logits(infer);
+        best = std::min(best, t.nsecsElapsed() / 1e6);
+    }
+    const double xtasInfer = best;
+
+    QProcess py;
+    py.start(QStringLiteral("/usr/bin/python3"), {QStringLiteral(XTAS_BENCH_DIR "/mstcn_pytorch.py"), dir.path(),
+                                                  QString::number(threads), QString::number(epochs)});
+    py.waitForFinished(-1);
+    const QJsonObject ref = QJsonDocument::fromJson(py.readAllStandardOutput().trimmed().split('\n').last()).object();
+    if (py.exitCode() != 0 || ref.isEmpty()) {
+        std::printf("PyTorch reference did not run (needs /usr/bin/python3 with python3-torch): %s\n", py.readAllStandardError().constData());
+        std::printf("xtas: train %.0f frames/s (batch 4: %.0f), inference %.1f ms per 10k frames\n", xtasTrain, xtasTrainBatched, xtasInfer);
+        return 1;
+    }
+    const double refTrain = ref.value(QStringLiteral("train_frames_per_s")).toDouble();
+    const double refInfer = ref.value(QStringLiteral("infer_ms_per_10k")).toDouble();
+    std::printf("| | xtas (LibTorch %s) | PyTorch %s eager | ratio |\n|---|---|---|---|\n", "1.13.1",
+                qPrintable(ref.value(QStringLiteral("torch")).toString()));
+    std::printf("| training, batch 1 (frames/s) | %.0f | %.0f | %.2fx |\n", xtasTrain, refTrain, xtasTrain / refTrain);
+    std::printf("| training, batch 4 masked (frames/s) | %.0f | - | %.2fx |\n", xtasTrainBatched, xtasTrainBatched / refTrain);
+    std::printf("| inference (ms per 10k frames) | %.1f | %.1f | %.2fx faster |\n", xtasInfer, refInfer, refInfer / xtasInfer);
+    return 0;
+}

@@ -1,0 +1,219 @@
+#include "experiments/transferexperiment.h"
+
+#include "common/atomicfile.h"
+#include "data/dataset.h"
+#include "eval/seedstats.h"
+#include "ml/segmenter.h"
+#include "ml/trainer.h"
+#include "ml/trainingset.h"
+
+#include <QDir>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+
+namespace xtas {
+
+namespace {
+
+struct Splits {
+    TrainingSet handTrain, handVal, robotTrain, robotVal, robotTest;
+};
+
+Expected<Splits> loadSplits(const Dataset &ds)
+{
+    Splits s;
+    const std::pair<QString, TrainingSet *> wanted[] = {{QStringLiteral("hand_train"), &s.handTrain},
+                                                        {QStringLiteral("hand_val"), &s.handVal},
+                                                        {QStringLiteral("robot_train"), &s.robotTrain},
+                                                        {QStringLiteral("robot_val"), &s.robotVal},
+                                                        {QStringLiteral("robot_test"), &s.robotTest}};
+    for (const auto &[name, set] : wanted) {
+        auto loaded = loadTrainingSet(ds, name);
+        if (!loaded)
+            return Error{loaded.error()};
+        *set = std::move(*loaded);
+    }
+    return s;
+}
+
+QJsonObject scoresJson(const SegmentationScores &s)
+{
+    return {{QStringLiteral("acc"), s.accuracy}, {QStringLiteral("edit"), s.edit}, {QStringLiteral("f1_10"), s.f1[0]},
+            {QStringLiteral("f1_25"), s.f1[1]},  {QStringLiteral("f1_50"), s.f1[2]}};
+}
+
+// Edit, F1@10, F1@25, F1@50, Acc: the paper's column order.
+std::vector<double> columns(const SegmentationScores &s) { return {s.edit, s.f1[0], s.f1[1], s.f1[2], s.accuracy}; }
+
+Expected<SegmentationScores> evaluate(const QString &bundle, const TrainingSet &test, const Vocabulary &vocab)
+{
+    auto model = Segmenter::load(bundle);
+    if (!model)
+        return Error{model.error()};
+    std::vector<bool> background(std::size_t(vocab.size()), false);
+    for (int c = 0; c < vocab.size(); ++c)
+        background[std::size_t(c)] = vocab.isBackground(c);
+    MetricAccumulator metrics(background);
+    for (int i = 0; i < test.names.size(); ++i) {
+        auto logits = model->logits(test.features[std::size_t(i)], test.names[i]);
+        if (!logits)
+            return Error{logits.error()};
+        (void)metrics.add(Segmenter::argmax(*logits), test.labels[std::size_t(i)], test.names[i]);
+    }
+    return metrics.scores();
+}
+
+} // namespace
+
+Expected<TransferReport> runTransferExperiment(const TransferOptions &options, const std::function<void(const QString &)> &log,
+                                               const std::atomic<bool> *cancel)
+{
+    auto ds = Dataset::open(options.dataset);
+    if (!ds)
+        return Error{ds.error()};
+    auto splits = loadSplits(*ds);
+    if (!splits)
+        return Error{splits.error()};
+    const QDir out(options.outDir);
+    if (!QDir().mkpath(out.path()))
+        return makeError(QStringLiteral("%1: cannot create the folder").arg(options.outDir));
+
+    struct Method {
+        QString name, key;
+        const TrainingSet *train, *val;
+        QString domain;
+        bool fromHand;
+    };
+    const Method methods[] = {
+        {QStringLiteral("Hand-Only"), QStringLiteral("hand_only"), &splits->handTrain, &splits->handVal, QStringLiteral("hand"), false},
+        {QStringLiteral("Robot-Only"), QStringLiteral("robot_only"), &splits->robotTrain, &splits->robotVal, QStringLiteral("robot"), false},
+        {QStringLiteral("Human-to-Robot"), QStringLiteral("human_to_robot"), &splits->robotTrain, &splits->robotVal, QStringLiteral("robot"), true},
+    };
+    TransferReport report;
+    for (const Method &m : methods)
+        report.rows.push_back({m.name, {}, {}, {}});
+
+    for (const std::uint64_t seed : options.seeds) {
+        for (std::size_t r = 0; r < std::size(methods); ++r) {
+            const Method &m = methods[r];
+            const QString bundle = out.filePath(QStringLiteral("bundles/%1_s%2").arg(m.key).arg(seed));
+            const QString handBundle = out.filePath(QStringLiteral("bundles/hand_only_s%1").arg(seed));
+            QString command = QStringLiteral("xtas train --data %1 --domain %2 --split train --val val --arch %3 --epochs %4 --seed %5")
+                                  .arg(ds->root, m.domain, options.config.arch).arg(options.epochs).arg(seed);
+            if (options.batchSize > 1)
+                command += QStringLiteral(" --batch %1").arg(options.batchSize);
+            if (m.fromHand)
+                command += QStringLiteral(" --init %1").arg(handBundle);
+            command += QStringLiteral(" --out %1").arg(bundle);
+            auto existing = ModelBundle::read(bundle);
+            if (existing && existing->state == QLatin1String("complete") && existing->recipe.epochs == options.epochs) {
+                log(QStringLiteral("%1, seed %2: reusing the finished %3").arg(m.name).arg(seed).arg(bundle));
+            } else {
+                TrainOptions t;
+                t.config = options.config;
+                t.config.featureDim = m.train->featureDim();
+                t.recipe.epochs = options.epochs;
+                t.recipe.warmupEpochs = std::min(t.recipe.warmupEpochs, options.epochs);
+                t.recipe.seed = seed;
+                t.recipe.batchSize = options.batchSize;
+                t.outDir = bundle;
+                t.initBundle = m.fromHand ? handBundle : QString();
+                t.resume = existing.ok() && existing->state != QLatin1String("complete");
+                if (!t.resume && QFileInfo::exists(bundle))
+                    QDir(bundle).removeRecursively(); // a finished run with another epoch count
+                t.data = {{QStringLiteral("dataset"), ds->root}, {QStringLiteral("domain"), m.domain},
+                          {QStringLiteral("split"), m.domain + QStringLiteral("_train")},
+                          {QStringLiteral("experiment"), QStringLiteral("transfer")}};
+                log(QStringLiteral("%1, seed %2: training -> %3").arg(m.name).arg(seed).arg(bundle));
+                const auto progress = [&](const TrainProgress &p) {
+                    if (p.record)
+                        log(QStringLiteral("  epoch %1/%2 loss %3 val_acc %4 val_edit %5 (%6 s)")
+                                .arg(p.epoch).arg(p.epochs).arg(p.record->trainLoss, 0, 'f', 4)
+                                .arg(p.record->validation->value(QStringLiteral("acc")).toDouble(), 0, 'f', 2)
+                                .arg(p.record->validation->value(QStringLiteral("edit")).toDouble(), 0, 'f', 2)
+                                .arg(p.record->seconds, 0, 'f', 1));
+                };
+                auto trained = trainModel(*m.train, m.val, ds->vocabulary, t, progress, cancel);
+                if (!trained)
+                    return Error{trained.error()};
+            }
+            auto scores = evaluate(bundle, splits->robotTest, ds->vocabulary);
+            if (!scores)
+                return Error{scores.error()};
+            log(QStringLiteral("%1, seed %2 on robot_test: Edit %3 F1@50 %4 Acc %5")
+                    .arg(m.name).arg(seed).arg(scores->edit, 0, 'f', 2).arg(scores->f1[2], 0, 'f', 2).arg(scores->accuracy, 0, 'f', 2));
+            TransferRow &row = report.rows[r];
+            row.perSeed.push_back(*scores);
+            row.bundles.push_back(bundle);
+            row.commands.push_back(command);
+        }
+    }
+
+    // Reports.
+    QStringList seedList;
+    for (std::uint64_t s : options.seeds)
+        seedList.append(QString::number(s));
+    const bool synthetic = ds->metadata.value(QStringLiteral("synthetic")).toBool();
+    QString md = QStringLiteral("# Human-to-robot transfer (robot test split)\n\n");
+    md += QStringLiteral("Dataset: `%1`%2. Seeds %3, %4 epochs, %5, mean +- sample std over seeds.\n\n")
+              .arg(ds->root, synthetic ? QStringLiteral(" (**synthetic data**, `xtas synth`)") : QString(), seedList.join(QStringLiteral(", ")))
+              .arg(options.epochs).arg(options.config.arch);
+    md += QStringLiteral("| Method | Edit | F1@10 | F1@25 | F1@50 | Acc |\n|---|---|---|---|---|---|\n");
+    QString csv = QStringLiteral("method,seed,edit,f1_10,f1_25,f1_50,acc\n");
+    QJsonArray rowsJson;
+    for (const TransferRow &row : report.rows) {
+        md += QStringLiteral("| %1 |").arg(row.method);
+        QJsonObject meanJson, stdJson;
+        const QStringList keys{QStringLiteral("edit"), QStringLiteral("f1_10"), QStringLiteral("f1_25"), QStringLiteral("f1_50"), QStringLiteral("acc")};
+        for (int c = 0; c < 5; ++c) {
+            std::vector<double> values;
+            for (const SegmentationScores &s : row.perSeed)
+                values.push_back(columns(s)[std::size_t(c)]);
+            const MeanStd ms = meanStd(values);
+            md += QStringLiteral(" %1 +- %2 |").arg(ms.mean, 0, 'f', 2).arg(ms.std, 0, 'f', 2);
+            meanJson.insert(keys[c], ms.mean);
+            stdJson.insert(keys[c], ms.std);
+        }
+        md += QLatin1Char('\n');
+        QJsonArray seeds;
+        for (std::size_t i = 0; i < row.perSeed.size(); ++i) {
+            const std::vector<double> v = columns(row.perSeed[i]);
+            csv += QStringLiteral("%1,%2,%3,%4,%5,%6,%7\n").arg(row.method).arg(options.seeds[i]).arg(v[0], 0, 'f', 4)
+                       .arg(v[1], 0, 'f', 4).arg(v[2], 0, 'f', 4).arg(v[3], 0, 'f', 4).arg(v[4], 0, 'f', 4);
+            QJsonObject o = scoresJson(row.perSeed[i]);
+            o.insert(QStringLiteral("seed"), double(options.seeds[i]));
+            o.insert(QStringLiteral("bundle"), row.bundles[i]);
+            o.insert(QStringLiteral("command"), row.commands[i]);
+            seeds.append(o);
+        }
+        rowsJson.append(QJsonObject{{QStringLiteral("method"), row.method}, {QStringLiteral("mean"), meanJson},
+                                    {QStringLiteral("std"), stdJson}, {QStringLiteral("seeds"), seeds}});
+    }
+    md += QStringLiteral("\nProduced by:\n\n```\n%1\n```\n\nEach run (then `xtas eval --model BUNDLE --data %2 --split robot_test`):\n\n```\n")
+              .arg(options.commandLine, ds->root);
+    for (const TransferRow &row : report.rows)
+        for (const QString &c : row.commands)
+            md += c + QLatin1Char('\n');
+    md += QStringLiteral("```\n");
+    const QJsonObject root{{QStringLiteral("experiment"), QStringLiteral("transfer")},
+                           {QStringLiteral("dataset"), ds->root},
+                           {QStringLiteral("synthetic"), synthetic},
+                           {QStringLiteral("epochs"), options.epochs},
+                           {QStringLiteral("config"), options.config.toJson()},
+                           {QStringLiteral("command"), options.commandLine},
+                           {QStringLiteral("test_split"), QStringLiteral("robot_test")},
+                           {QStringLiteral("rows"), rowsJson}};
+    report.markdown = md;
+    report.csv = csv;
+    report.json = QJsonDocument(root).toJson(QJsonDocument::Indented);
+    for (const auto &[name, bytes] : {std::pair{QStringLiteral("transfer.md"), md.toUtf8()},
+                                      {QStringLiteral("transfer.csv"), csv.toUtf8()},
+                                      {QStringLiteral("transfer.json"), report.json}})
+        if (auto ok = writeFileAtomically(out.filePath(name), bytes); !ok)
+            return Error{ok.error()};
+    return report;
+}
+
+} // namespace xtas

@@ -1,0 +1,49 @@
+#pragma once
+// The paper's human-to-robot transfer experiment (Table 2): per seed, Hand-Only (train on the hand
+// training split, test zero-shot on the robot test split), Robot-Only (train from scratch on the
+// robot training split) and Human-to-Robot (fine-tune the Hand-Only model on the robot training
+// split with the same recipe). Mean +- sample std over seeds, written as Markdown, CSV and JSON
+// with the commands that reproduce every run. Finished runs are reused when rerun in the same
+// folder, interrupted ones resumed.
+
+#include "common/expected.h"
+#include "eval/metrics.h"
+#include "ml/modelconfig.h"
+
+#include <QString>
+#include <QStringList>
+
+#include <atomic>
+#include <functional>
+#include <vector>
+
+namespace xtas {
+
+struct TransferOptions {
+    QString dataset;
+    std::vector<std::uint64_t> seeds{42, 123, 456};
+    int epochs = 100;
+    int batchSize = 1;
+    ModelConfig config = ModelConfig::defaults(QStringLiteral("mstcnpp"));
+    QString outDir;
+    QString commandLine; // how the experiment was started, recorded in the reports
+};
+
+struct TransferRow {
+    QString method;                          // "Hand-Only", "Robot-Only", "Human-to-Robot"
+    std::vector<SegmentationScores> perSeed;
+    std::vector<QString> bundles;
+    std::vector<QString> commands;
+};
+
+struct TransferReport {
+    std::vector<TransferRow> rows;
+    QString markdown, csv;
+    QByteArray json;
+};
+
+// `log` receives progress lines (runs starting and ending, every training epoch).
+Expected<TransferReport> runTransferExperiment(const TransferOptions &options, const std::function<void(const QString &)> &log,
+                                               const std::atomic<bool> *cancel = nullptr);
+
+} // namespace xtas

@@ -1,0 +1,206 @@
+// xtas train / predict / eval / score end to end on a small synthetic dataset, and their errors.
+#include "data/npy.h"
+#include "testutil.h"
+
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QElapsedTimer>
+#include <QTemporaryDir>
+#include <QtTest>
+
+using xtas::test::Run;
+using xtas::test::runXtas;
+
+class TestCliEngine : public QObject {
+    Q_OBJECT
+private:
+    QTemporaryDir m_dir;
+    QString m_data, m_bundle;
+    const QStringList m_tiny{QStringLiteral("--stages"), QStringLiteral("2"), QStringLiteral("--layers"), QStringLiteral("3"),
+                             QStringLiteral("--maps"), QStringLiteral("8"), QStringLiteral("--epochs"), QStringLiteral("2"),
+                             QStringLiteral("--threads"), QStringLiteral("2")};
+
+    QJsonObject readJson(const QString &path) { return QJsonDocument::fromJson(xtas::test::readFile(path)).object(); }
+
+private Q_SLOTS:
+    void initTestCase()
+    {
+        m_data = m_dir.filePath(QStringLiteral("ds"));
+        const Run synth = runXtas({QStringLiteral("synth"), QStringLiteral("--out"), m_data, QStringLiteral("--no-video"),
+                                   QStringLiteral("--hand-train"), QStringLiteral("2"), QStringLiteral("--hand-val"), QStringLiteral("1"),
+                                   QStringLiteral("--robot-train"), QStringLiteral("1"), QStringLiteral("--robot-val"), QStringLiteral("1"),
+                                   QStringLiteral("--robot-test"), QStringLiteral("1"), QStringLiteral("--robot-cal"), QStringLiteral("0"),
+                                   QStringLiteral("--length-scale"), QStringLiteral("0.3")});
+        QVERIFY2(synth.code == 0, qPrintable(synth.err));
+        m_bundle = m_dir.filePath(QStringLiteral("hand"));
+        const Run train = runXtas(QStringList{QStringLiteral("train"), QStringLiteral("--data"), m_data, QStringLiteral("--domain"),
+                                              QStringLiteral("hand"), QStringLiteral("--split"), QStringLiteral("train"), QStringLiteral("--val"),
+                                              QStringLiteral("val"), QStringLiteral("--out"), m_bundle} + m_tiny);
+        QVERIFY2(train.code == 0, qPrintable(train.err));
+        QVERIFY2(train.err.contains(QStringLiteral("epoch 1/2 loss")), qPrintable(train.err));
+        QVERIFY(train.err.contains(QStringLiteral("val_acc")));
+        QVERIFY(train.err.contains(QStringLiteral("eta")));
+    }
+
+    void bundleDescribesTheRun()
+    {
+        const QJsonObject m = readJson(m_bundle + QStringLiteral("/model.json"));
+        QCOMPARE(m.value(QStringLiteral("arch")).toString(), QStringLiteral("mstcnpp"));
+        QCOMPARE(m.value(QStringLiteral("feature_dim")).toInt(), 192);
+        QCOMPARE(m.value(QStringLiteral("vocabulary")).toArray().size(), 22);
+        QVERIFY(m.value(QStringLiteral("parameters")).toDouble() > 1000);
+        QCOMPARE(m.value(QStringLiteral("config")).toObject().value(QStringLiteral("stages")).toInt(), 2);
+        QCOMPARE(m.value(QStringLiteral("recipe")).toObject().value(QStringLiteral("epochs")).toInt(), 2);
+        QCOMPARE(m.value(QStringLiteral("seed")).toString(), QStringLiteral("42"));
+        QVERIFY(m.value(QStringLiteral("init")).isNull());
+        QCOMPARE(m.value(QStringLiteral("data")).toObject().value(QStringLiteral("split")).toString(), QStringLiteral("hand_train"));
+        const QJsonArray history = m.value(QStringLiteral("history")).toArray();
+        QCOMPARE(history.size(), 2);
+        const QJsonObject e = history[1].toObject();
+        for (const char *key : {"epoch", "train_loss", "lr", "seconds", "val"})
+            QVERIFY2(e.contains(QLatin1String(key)), key);
+        QVERIFY(e.value(QStringLiteral("val")).toObject().contains(QStringLiteral("edit")));
+        QVERIFY(QFileInfo::exists(m_bundle + QStringLiteral("/model.pt")));
+    }
+
+    void predictEvalAndScoreAgree()
+    {
+        const QString pred = m_dir.filePath(QStringLiteral("pred"));
+        const Run p = runXtas({QStringLiteral("predict"), QStringLiteral("--model"), m_bundle, QStringLiteral("--data"), m_data,
+                               QStringLiteral("--split"), QStringLiteral("robot_test"), QStringLiteral("--out"), pred});
+        QVERIFY2(p.code == 0, qPrintable(p.err));
+        const QStringList testStreams = QString::fromUtf8(xtas::test::readFile(m_data + QStringLiteral("/splits/robot_test.bundle")))
+                                            .remove(QStringLiteral(".txt")).split(QLatin1Char('\n'), Qt::SkipEmptyParts);
+        QCOMPARE(testStreams.size(), 2);
+        for (const QString &stream : testStreams) {
+            auto logits = xtas::readNpyMatrix(pred + QLatin1Char('/') + stream + QStringLiteral(".logits.npy"));
+            QVERIFY2(logits.ok(), qPrintable(logits.error()));
+            QCOMPARE(logits->rows(), 22);
+            const QList<QByteArray> labels = xtas::test::readFile(pred + QLatin1Char('/') + stream + QStringLiteral(".txt")).split('\n');
+            QCOMPARE(labels.size() - 1, logits->cols());
+        }
+        const Run eval = runXtas({QStringLiteral("eval"), QStringLiteral("--model"), m_bundle, QStringLiteral("--data"), m_data,
+                                  QStringLiteral("--split"), QStringLiteral("robot_test"), QStringLiteral("--json")});
+        QVERIFY2(eval.code == 0, qPrintable(eval.err));
+        const QJsonObject e = QJsonDocument::fromJson(eval.out.toUtf8()).object();
+        QCOMPARE(e.value(QStringLiteral("videos")).toInt(), 2);
+        const Run score = runXtas({QStringLiteral("score"), QStringLiteral("--gt"), m_data + QStringLiteral("/groundTruth"),
+                                   QStringLiteral("--pred"), pred, QStringLiteral("--bg"), QString(), QStringLiteral("--json")});
+        QVERIFY2(score.code == 0, qPrintable(score.err));
+        const QJsonObject s = QJsonDocument::fromJson(score.out.toUtf8()).object();
+        for (const char *key : {"acc", "edit", "f1_10", "f1_25", "f1_50", "frames"})
+            QVERIFY2(std::abs(s.value(QLatin1String(key)).toDouble() - e.value(QLatin1String(key)).toDouble()) < 1e-9, key);
+    }
+
+    void fineTuneRecordsItsSource()
+    {
+        const QString ft = m_dir.filePath(QStringLiteral("ft"));
+        const Run r = runXtas(QStringList{QStringLiteral("train"), QStringLiteral("--data"), m_data, QStringLiteral("--domain"), QStringLiteral("robot"),
+                                          QStringLiteral("--init"), m_bundle, QStringLiteral("--out"), ft, QStringLiteral("--epochs"), QStringLiteral("1")});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QCOMPARE(readJson(ft + QStringLiteral("/model.json")).value(QStringLiteral("init")).toString(), QFileInfo(m_bundle).absoluteFilePath());
+        QCOMPARE(readJson(ft + QStringLiteral("/model.json")).value(QStringLiteral("config")).toObject().value(QStringLiteral("feature_maps")).toInt(), 8);
+    }
+
+    void sigtermLeavesAResumableBundle()
+    {
+        const QString out = m_dir.filePath(QStringLiteral("interrupted"));
+        QProcess p;
+        p.start(QStringLiteral(XTAS_BIN), QStringList{QStringLiteral("train"), QStringLiteral("--data"), m_data, QStringLiteral("--domain"),
+                                                      QStringLiteral("hand"), QStringLiteral("--out"), out, QStringLiteral("--stages"), QStringLiteral("2"),
+                                                      QStringLiteral("--layers"), QStringLiteral("3"), QStringLiteral("--maps"), QStringLiteral("8"),
+                                                      QStringLiteral("--epochs"), QStringLiteral("100000")});
+        QByteArray err;
+        QElapsedTimer timer;
+        timer.start();
+        while (!err.contains("epoch 2/") && timer.elapsed() < 120000) {
+            p.waitForReadyRead(1000);
+            err += p.readAllStandardError();
+        }
+        QVERIFY2(err.contains("epoch 2/"), err.constData());
+        p.terminate(); // SIGTERM, as Ctrl-C's SIGINT
+        QVERIFY(p.waitForFinished(60000));
+        err += p.readAllStandardError();
+        QCOMPARE(p.exitCode(), 130);
+        QVERIFY2(err.contains("resume with --resume"), err.constData());
+        const QJsonObject m = readJson(out + QStringLiteral("/model.json"));
+        QCOMPARE(m.value(QStringLiteral("state")).toString(), QStringLiteral("interrupted"));
+        const int done = m.value(QStringLiteral("history")).toArray().size();
+        QVERIFY(done >= 2);
+        // The interrupted bundle is usable as it is.
+        const Run eval = runXtas({QStringLiteral("eval"), QStringLiteral("--model"), out, QStringLiteral("--data"), m_data, QStringLiteral("--split"), QStringLiteral("robot_test")});
+        QVERIFY2(eval.code == 0, qPrintable(eval.err));
+    }
+
+    void errorsNameTheFile()
+    {
+        const Run emptySplit = runXtas({QStringLiteral("train"), QStringLiteral("--data"), m_data, QStringLiteral("--split"), QStringLiteral("nope"),
+                                        QStringLiteral("--out"), m_dir.filePath(QStringLiteral("x"))});
+        QCOMPARE(emptySplit.code, 1);
+        QVERIFY2(emptySplit.err.contains(QStringLiteral("the split \"nope\" has no streams")), qPrintable(emptySplit.err));
+        const Run again = runXtas(QStringList{QStringLiteral("train"), QStringLiteral("--data"), m_data, QStringLiteral("--domain"), QStringLiteral("hand"),
+                                              QStringLiteral("--out"), m_bundle} + m_tiny);
+        QCOMPARE(again.code, 1);
+        QVERIFY(again.err.contains(QStringLiteral("a model bundle is already there")));
+        const Run resumeDone = runXtas(QStringList{QStringLiteral("train"), QStringLiteral("--data"), m_data, QStringLiteral("--domain"), QStringLiteral("hand"),
+                                                   QStringLiteral("--out"), m_bundle, QStringLiteral("--resume")} + m_tiny);
+        QCOMPARE(resumeDone.code, 1);
+        QVERIFY(resumeDone.err.contains(QStringLiteral("nothing to resume")));
+        QCOMPARE(runXtas({QStringLiteral("train"), QStringLiteral("--data"), m_data, QStringLiteral("--out"), QStringLiteral("x"), QStringLiteral("--arch"), QStringLiteral("lstm")}).code, 2);
+
+        // Features of another dimension than the model's.
+        const QString other = m_dir.filePath(QStringLiteral("ds64"));
+        QCOMPARE(runXtas({QStringLiteral("synth"), QStringLiteral("--out"), other, QStringLiteral("--no-video"), QStringLiteral("--feature-dim"), QStringLiteral("64"),
+                          QStringLiteral("--hand-train"), QStringLiteral("1"), QStringLiteral("--hand-val"), QStringLiteral("0"), QStringLiteral("--robot-train"), QStringLiteral("0"),
+                          QStringLiteral("--robot-val"), QStringLiteral("0"), QStringLiteral("--robot-test"), QStringLiteral("1"), QStringLiteral("--robot-cal"), QStringLiteral("0"),
+                          QStringLiteral("--length-scale"), QStringLiteral("0.2")}).code, 0);
+        const Run dim = runXtas({QStringLiteral("eval"), QStringLiteral("--model"), m_bundle, QStringLiteral("--data"), other, QStringLiteral("--split"), QStringLiteral("robot_test")});
+        QCOMPARE(dim.code, 1);
+        QVERIFY2(dim.err.contains(QStringLiteral("feature dimension 64, expected 192 (the model's)")), qPrintable(dim.err));
+        QVERIFY(dim.err.contains(QStringLiteral("features/robot_001_")));
+
+        // A corrupt model.pt.
+        const QString broken = m_dir.filePath(QStringLiteral("broken"));
+        QDir().mkpath(broken);
+        QFile::copy(m_bundle + QStringLiteral("/model.json"), broken + QStringLiteral("/model.json"));
+        xtas::test::writeFile(broken + QStringLiteral("/model.pt"), QByteArray(1000, 'x'));
+        const Run corrupt = runXtas({QStringLiteral("eval"), QStringLiteral("--model"), broken, QStringLiteral("--data"), m_data, QStringLiteral("--split"), QStringLiteral("robot_test")});
+        QCOMPARE(corrupt.code, 1);
+        QVERIFY2(corrupt.err.contains(broken + QStringLiteral("/model.pt: cannot read the weights")), qPrintable(corrupt.err));
+        const Run missing = runXtas({QStringLiteral("predict"), QStringLiteral("--model"), m_dir.filePath(QStringLiteral("none")), QStringLiteral("--data"), m_data,
+                                     QStringLiteral("--split"), QStringLiteral("robot_test"), QStringLiteral("--out"), m_dir.filePath(QStringLiteral("p2"))});
+        QCOMPARE(missing.code, 1);
+        QVERIFY(missing.err.contains(QStringLiteral("model bundle folder not found")));
+    }
+
+    void transferExperimentWritesTheTable()
+    {
+        const QString out = m_dir.filePath(QStringLiteral("transfer"));
+        const Run r = runXtas({QStringLiteral("experiment"), QStringLiteral("transfer"), QStringLiteral("--data"), m_data, QStringLiteral("--seeds"),
+                               QStringLiteral("1,2"), QStringLiteral("--epochs"), QStringLiteral("1"), QStringLiteral("--out"), out});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QVERIFY(r.out.contains(QStringLiteral("| Hand-Only |")));
+        QVERIFY(r.out.contains(QStringLiteral("| Human-to-Robot |")));
+        QVERIFY(r.out.contains(QStringLiteral("synthetic data")));
+        const QJsonObject j = readJson(out + QStringLiteral("/transfer.json"));
+        const QJsonArray rows = j.value(QStringLiteral("rows")).toArray();
+        QCOMPARE(rows.size(), 3);
+        QCOMPARE(rows[2].toObject().value(QStringLiteral("seeds")).toArray().size(), 2);
+        QVERIFY(rows[2].toObject().value(QStringLiteral("seeds")).toArray()[0].toObject().value(QStringLiteral("command")).toString().contains(QStringLiteral("--init")));
+        // The fine-tuned run starts from that seed's Hand-Only bundle.
+        QCOMPARE(readJson(out + QStringLiteral("/bundles/human_to_robot_s1/model.json")).value(QStringLiteral("init")).toString(),
+                 QFileInfo(out + QStringLiteral("/bundles/hand_only_s1")).absoluteFilePath());
+        const QString csv = QString::fromUtf8(xtas::test::readFile(out + QStringLiteral("/transfer.csv")));
+        QCOMPARE(csv.count(QLatin1Char('\n')), 1 + 3 * 2);
+        // Rerunning reuses the finished runs.
+        const Run again = runXtas({QStringLiteral("experiment"), QStringLiteral("transfer"), QStringLiteral("--data"), m_data, QStringLiteral("--seeds"),
+                                   QStringLiteral("1,2"), QStringLiteral("--epochs"), QStringLiteral("1"), QStringLiteral("--out"), out});
+        QCOMPARE(again.code, 0);
+        QCOMPARE(again.err.count(QStringLiteral("reusing the finished")), 6);
+        QCOMPARE(again.out.section(QStringLiteral("Produced by"), 0, 0), r.out.section(QStringLiteral("Produced by"), 0, 0));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestCliEngine)
+#include "test_cli_engine.moc"
