@@ -15,6 +15,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   qt6-base-dev qt6-base-dev-tools libgl-dev
   libopencv-dev libeigen3-dev libbenchmark-dev
+  libtorch-dev libopenblas0-openmp
   python3 python3-numpy fonts-dejavu-core
 )
 
