@@ -9,6 +9,8 @@ add_executable(xtas
   xtas/cmd_train.cpp
   xtas/cmd_predict.cpp
   xtas/cmd_experiment.cpp
+  xtas/cmd_conformal.cpp
+  xtas/cmd_calibrate.cpp
 )
 target_link_libraries(xtas PRIVATE xtas_ml)
 target_compile_definitions(xtas PRIVATE XTAS_VERSION="${PROJECT_VERSION}")

@@ -15,6 +15,10 @@ add_library(xtas_core STATIC
   eval/metrics.h eval/metrics.cpp
   eval/folderscoring.h eval/folderscoring.cpp
   eval/seedstats.h
+  uncertainty/temperaturescaling.h uncertainty/temperaturescaling.cpp
+  uncertainty/conformal.h uncertainty/conformal.cpp
+  uncertainty/predictionfolder.h uncertainty/predictionfolder.cpp
+  uncertainty/conformalstudy.h uncertainty/conformalstudy.cpp
   media/videoprobe.h media/videoprobe.cpp
   media/videoframereader.h media/videoframereader.cpp
   synth/synthconfig.h synth/synthconfig.cpp
@@ -43,7 +47,9 @@ add_library(xtas_ml STATIC
   ml/segmentationloss.h ml/segmentationloss.cpp
   ml/torchutil.h ml/torchutil.cpp
   ml/modelprobe.h ml/modelprobe.cpp
+  ml/splitinference.h ml/splitinference.cpp
   experiments/transferexperiment.h experiments/transferexperiment.cpp
+  experiments/conformalexperiment.h experiments/conformalexperiment.cpp
 )
 target_link_libraries(xtas_ml PUBLIC xtas_core PRIVATE ${TORCH_LIBRARIES})
 target_compile_options(xtas_ml PRIVATE ${XTAS_WARNING_FLAGS})

@@ -6,6 +6,8 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QElapsedTimer>
+#include <QImage>
+#include <QSet>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -30,7 +32,7 @@ private Q_SLOTS:
         const Run synth = runXtas({QStringLiteral("synth"), QStringLiteral("--out"), m_data, QStringLiteral("--no-video"),
                                    QStringLiteral("--hand-train"), QStringLiteral("2"), QStringLiteral("--hand-val"), QStringLiteral("1"),
                                    QStringLiteral("--robot-train"), QStringLiteral("1"), QStringLiteral("--robot-val"), QStringLiteral("1"),
-                                   QStringLiteral("--robot-test"), QStringLiteral("1"), QStringLiteral("--robot-cal"), QStringLiteral("0"),
+                                   QStringLiteral("--robot-test"), QStringLiteral("1"), QStringLiteral("--robot-cal"), QStringLiteral("1"),
                                    QStringLiteral("--length-scale"), QStringLiteral("0.3")});
         QVERIFY2(synth.code == 0, qPrintable(synth.err));
         m_bundle = m_dir.filePath(QStringLiteral("hand"));
@@ -174,6 +176,97 @@ private Q_SLOTS:
         QVERIFY(missing.err.contains(QStringLiteral("model bundle folder not found")));
     }
 
+    void calibrateThenPredictWritesSets()
+    {
+        const QString bundle = m_dir.filePath(QStringLiteral("calibrated"));
+        QVERIFY(QDir().mkpath(bundle));
+        for (const QString &f : {QStringLiteral("model.json"), QStringLiteral("model.pt")})
+            QVERIFY(QFile::copy(m_bundle + QLatin1Char('/') + f, bundle + QLatin1Char('/') + f));
+        const Run cal = runXtas({QStringLiteral("calibrate"), QStringLiteral("--model"), bundle, QStringLiteral("--data"), m_data, QStringLiteral("--alpha"), QStringLiteral("0.1")});
+        QVERIFY2(cal.code == 0, qPrintable(cal.err));
+        const QJsonObject c = readJson(bundle + QStringLiteral("/model.json")).value(QStringLiteral("calibration")).toObject();
+        QVERIFY(c.value(QStringLiteral("temperature")).toDouble() > 0);
+        QCOMPARE(c.value(QStringLiteral("conformal")).toObject().value(QStringLiteral("alpha")).toString(), QStringLiteral("0.1"));
+        QCOMPARE(c.value(QStringLiteral("conformal")).toObject().value(QStringLiteral("classwise")).toObject().value(QStringLiteral("q")).toArray().size(), 22);
+        QVERIFY(c.value(QStringLiteral("nll_after")).toDouble() <= c.value(QStringLiteral("nll_before")).toDouble());
+
+        const QString pred = m_dir.filePath(QStringLiteral("calpred"));
+        const Run p = runXtas({QStringLiteral("predict"), QStringLiteral("--model"), bundle, QStringLiteral("--data"), m_data,
+                               QStringLiteral("--split"), QStringLiteral("robot_test"), QStringLiteral("--out"), pred});
+        QVERIFY2(p.code == 0, qPrintable(p.err));
+        const QString stream = QDir(pred).entryList({QStringLiteral("*.sets.npy")}).value(0).chopped(9);
+        QVERIFY(!stream.isEmpty());
+        auto sets = xtas::readNpyByteMatrix(pred + QLatin1Char('/') + stream + QStringLiteral(".sets.npy"));
+        auto size = xtas::readNpyMatrix(pred + QLatin1Char('/') + stream + QStringLiteral(".setsize.npy"));
+        auto conf = xtas::readNpyMatrix(pred + QLatin1Char('/') + stream + QStringLiteral(".confidence.npy"));
+        QVERIFY(sets.ok() && size.ok() && conf.ok());
+        QCOMPARE(sets->rows, 22);
+        QCOMPARE(size->cols(), sets->cols);
+        for (int t = 0; t < sets->cols; ++t) {
+            int members = 0;
+            for (int k = 0; k < 22; ++k)
+                members += sets->at(k, t);
+            QCOMPARE(size->at(0, t), float(members));
+            QVERIFY(conf->at(0, t) > 1.0f / 22 - 1e-6f && conf->at(0, t) <= 1.0f + 1e-6f);
+        }
+    }
+
+    void conformalFromPredictionFolders()
+    {
+        for (const QString &split : {QStringLiteral("robot_val"), QStringLiteral("robot_cal"), QStringLiteral("robot_test")})
+            QCOMPARE(runXtas({QStringLiteral("predict"), QStringLiteral("--model"), m_bundle, QStringLiteral("--data"), m_data, QStringLiteral("--split"), split,
+                              QStringLiteral("--out"), m_dir.filePath(QStringLiteral("cp/") + split)}).code, 0);
+        const QStringList common{QStringLiteral("conformal"), QStringLiteral("--cal"), m_dir.filePath(QStringLiteral("cp/robot_cal")),
+                                 QStringLiteral("--test"), m_dir.filePath(QStringLiteral("cp/robot_test")), QStringLiteral("--gt"),
+                                 m_data + QStringLiteral("/groundTruth"), QStringLiteral("--mapping"), m_data + QStringLiteral("/mapping.txt")};
+        const Run one = runXtas(common + QStringList{QStringLiteral("--val"), m_dir.filePath(QStringLiteral("cp/robot_val")), QStringLiteral("--alpha"),
+                                                     QStringLiteral("0.07"), QStringLiteral("--method"), QStringLiteral("both"), QStringLiteral("--json")});
+        QVERIFY2(one.code == 0, qPrintable(one.err));
+        const QJsonObject j = QJsonDocument::fromJson(one.out.toUtf8()).object();
+        QCOMPARE(j.value(QStringLiteral("alpha")).toDouble(), 0.07);
+        QVERIFY(j.value(QStringLiteral("temperature")).toDouble() > 0);
+        for (const char *method : {"global", "classwise"}) {
+            const QJsonObject m = j.value(QLatin1String(method)).toObject();
+            for (const char *key : {"q", "coverage", "mean_set_size", "empty_rate", "per_video_coverage"})
+                QVERIFY2(m.contains(QLatin1String(key)), key);
+            const QJsonObject spread = m.value(QStringLiteral("per_video_coverage")).toObject();
+            QVERIFY(spread.value(QStringLiteral("min")).toDouble() <= spread.value(QStringLiteral("median")).toDouble());
+            QVERIFY(spread.value(QStringLiteral("median")).toDouble() <= spread.value(QStringLiteral("max")).toDouble());
+        }
+        QCOMPARE(j.value(QStringLiteral("classwise")).toObject().value(QStringLiteral("q")).toArray().size(), 22);
+        QVERIFY(j.value(QStringLiteral("classwise")).toObject().contains(QStringLiteral("kappa")));
+
+        const QString out = m_dir.filePath(QStringLiteral("cpout"));
+        const Run levels = runXtas(common + QStringList{QStringLiteral("--temperature"), QStringLiteral("1.5"), QStringLiteral("--levels"),
+                                                        QStringLiteral("0.80,0.90,0.99"), QStringLiteral("--out"), out, QStringLiteral("--json")});
+        QVERIFY2(levels.code == 0, qPrintable(levels.err));
+        const QJsonArray all = QJsonDocument::fromJson(levels.out.toUtf8()).object().value(QStringLiteral("levels")).toArray();
+        QCOMPARE(all.size(), 3);
+        // Coverage does not fall as the target rises.
+        QVERIFY(all[2].toObject().value(QStringLiteral("global")).toObject().value(QStringLiteral("coverage")).toDouble() >=
+                all[0].toObject().value(QStringLiteral("global")).toObject().value(QStringLiteral("coverage")).toDouble());
+        QCOMPARE(QString::fromUtf8(xtas::test::readFile(out + QStringLiteral("/conformal.csv"))).count(QLatin1Char('\n')), 1 + 3 * 2);
+        for (const char *plot : {"coverage.png", "set_size.png"}) {
+            const QImage image(out + QLatin1Char('/') + QLatin1String(plot));
+            QVERIFY2(image.width() > 600, plot);
+            QSet<QRgb> colours;
+            for (int y = 0; y < image.height(); y += 3)
+                for (int x = 0; x < image.width(); x += 3)
+                    colours.insert(image.pixel(x, y));
+            QVERIFY(colours.size() > 5); // axes, curves, text: not a blank image
+        }
+        QVERIFY(xtas::test::readFile(out + QStringLiteral("/coverage.svg")).contains("<polyline"));
+
+        // Usage errors and bad inputs.
+        QCOMPARE(runXtas(common + QStringList{QStringLiteral("--alpha"), QStringLiteral("0.1")}).code, 2); // neither --val nor --temperature
+        QCOMPARE(runXtas(common + QStringList{QStringLiteral("--temperature"), QStringLiteral("1"), QStringLiteral("--alpha"), QStringLiteral("1.5")}).code, 2);
+        xtas::test::writeFile(m_dir.filePath(QStringLiteral("cp/robot_cal/ghost.logits.npy")), xtas::test::readFile(
+            m_dir.filePath(QStringLiteral("cp/robot_test/")) + QDir(m_dir.filePath(QStringLiteral("cp/robot_test"))).entryList({QStringLiteral("*.logits.npy")}).value(0)));
+        const Run ghost = runXtas(common + QStringList{QStringLiteral("--temperature"), QStringLiteral("1"), QStringLiteral("--alpha"), QStringLiteral("0.1")});
+        QCOMPARE(ghost.code, 1);
+        QVERIFY2(ghost.err.contains(QStringLiteral("groundTruth/ghost.txt: file not found")), qPrintable(ghost.err));
+    }
+
     void transferExperimentWritesTheTable()
     {
         const QString out = m_dir.filePath(QStringLiteral("transfer"));
@@ -199,6 +292,21 @@ private Q_SLOTS:
         QCOMPARE(again.code, 0);
         QCOMPARE(again.err.count(QStringLiteral("reusing the finished")), 6);
         QCOMPARE(again.out.section(QStringLiteral("Produced by"), 0, 0), r.out.section(QStringLiteral("Produced by"), 0, 0));
+
+        // The conformal study over the transfer experiment's two robot regimes.
+        const QString study = m_dir.filePath(QStringLiteral("cstudy"));
+        const Run c = runXtas({QStringLiteral("experiment"), QStringLiteral("conformal"), QStringLiteral("--data"), m_data, QStringLiteral("--transfer"), out,
+                               QStringLiteral("--seed"), QStringLiteral("2"), QStringLiteral("--out"), study});
+        QVERIFY2(c.code == 0, qPrintable(c.err));
+        QVERIFY(c.out.contains(QStringLiteral("## Robot-Only")));
+        QVERIFY(c.out.contains(QStringLiteral("## Human-to-Robot")));
+        QCOMPARE(c.out.count(QStringLiteral("| 93% |")), 2);
+        QCOMPARE(QString::fromUtf8(xtas::test::readFile(study + QStringLiteral("/conformal.csv"))).count(QLatin1Char('\n')), 1 + 2 * 7 * 2);
+        QVERIFY(QFileInfo::exists(study + QStringLiteral("/set_size.png")));
+        const Run missing = runXtas({QStringLiteral("experiment"), QStringLiteral("conformal"), QStringLiteral("--data"), m_data, QStringLiteral("--transfer"), out,
+                                     QStringLiteral("--seed"), QStringLiteral("9"), QStringLiteral("--out"), study});
+        QCOMPARE(missing.code, 1);
+        QVERIFY(missing.err.contains(QStringLiteral("run `xtas experiment transfer`")));
     }
 };
 

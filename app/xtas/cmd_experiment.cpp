@@ -1,6 +1,7 @@
 #include "cliutil.h"
 #include "commands.h"
 
+#include "experiments/conformalexperiment.h"
 #include "experiments/transferexperiment.h"
 #include "ml/trainer.h"
 
@@ -69,6 +70,48 @@ int runTransfer(const QStringList &args)
     return 0;
 }
 
+int runConformalStudy(const QStringList &args)
+{
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral(
+        "The paper's coverage / set-size study: for the Robot-Only and Human-to-Robot models of one seed from an\n"
+        "`xtas experiment transfer` folder, temperature on robot_val, thresholds on robot_cal, coverage and mean set\n"
+        "size on robot_test at 80-99% targets for standard and class-conditional conformal prediction.\n"
+        "Writes DIR/conformal.{md,csv,json} and DIR/{coverage,set_size}.{png,svg}."));
+    parser.addHelpOption();
+    parser.addOption({QStringLiteral("data"), QStringLiteral("Dataset folder."), QStringLiteral("DS")});
+    parser.addOption({QStringLiteral("transfer"), QStringLiteral("Output folder of xtas experiment transfer."), QStringLiteral("DIR")});
+    parser.addOption({QStringLiteral("seed"), QStringLiteral("Which seed's models (42)."), QStringLiteral("N")});
+    parser.addOption({QStringLiteral("score"), QStringLiteral("lac (default), aps or raps."), QStringLiteral("S")});
+    parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
+    parser.addOption({QStringLiteral("out"), QStringLiteral("Output folder."), QStringLiteral("DIR")});
+    if (auto code = parseArguments(parser, args, QStringLiteral("experiment conformal")))
+        return *code;
+    for (const char *required : {"data", "transfer", "out"})
+        if (!parser.isSet(QLatin1String(required)))
+            return usageError(parser, QStringLiteral("experiment conformal"), QStringLiteral("--%1 is required").arg(QLatin1String(required)));
+    ConformalExperimentOptions o;
+    o.dataset = parser.value(QStringLiteral("data"));
+    o.transferDir = parser.value(QStringLiteral("transfer"));
+    o.outDir = parser.value(QStringLiteral("out"));
+    int seed = 42, threads = 0;
+    if (!intOption(parser, QStringLiteral("seed"), 0, 2147483647, &seed) || !intOption(parser, QStringLiteral("threads"), 1, 1024, &threads))
+        return 2;
+    o.seed = std::uint64_t(seed);
+    if (parser.isSet(QStringLiteral("score")) && !parseScoreKind(parser.value(QStringLiteral("score")), &o.score.kind))
+        return usageError(parser, QStringLiteral("experiment conformal"), QStringLiteral("--score: expected lac, aps or raps"));
+    o.commandLine = QStringLiteral("xtas ") + QCoreApplication::arguments().mid(1).join(QLatin1Char(' '));
+    setTorchThreads(threads);
+    auto report = runConformalExperiment(o);
+    if (!report) {
+        err() << "xtas experiment conformal: " << report.error() << "\n";
+        return 1;
+    }
+    out() << *report;
+    out().flush();
+    return 0;
+}
+
 } // namespace
 
 int runExperiment(const QStringList &args)
@@ -76,7 +119,9 @@ int runExperiment(const QStringList &args)
     const QString which = args.value(1);
     if (which == QLatin1String("transfer"))
         return runTransfer(args.mid(1));
-    err() << "xtas experiment: expected an experiment name: transfer\n";
+    if (which == QLatin1String("conformal"))
+        return runConformalStudy(args.mid(1));
+    err() << "xtas experiment: expected an experiment name: transfer or conformal\n";
     return 2;
 }
 

@@ -7,6 +7,8 @@
 #include "ml/segmenter.h"
 #include "ml/trainer.h"
 #include "ml/trainingset.h"
+#include "uncertainty/conformal.h"
+#include "uncertainty/temperaturescaling.h"
 
 #include <QDir>
 #include <QJsonDocument>
@@ -73,9 +75,12 @@ int runPredict(const QStringList &args)
     QCommandLineParser parser;
     parser.setApplicationDescription(QStringLiteral(
         "Runs a model bundle on every stream of a split and writes, per stream, <stream>.logits.npy (float32, C x T,\n"
-        "last stage) and <stream>.txt (the predicted labels, one per line)."));
+        "last stage) and <stream>.txt (the predicted labels, one per line). A bundle calibrated by `xtas calibrate`\n"
+        "also gives <stream>.confidence.npy (float32, 1 x T: the largest temperature-scaled probability),\n"
+        "<stream>.sets.npy (uint8, C x T: conformal set membership) and <stream>.setsize.npy (float32, 1 x T)."));
     addModelOptions(parser);
     parser.addOption({QStringLiteral("out"), QStringLiteral("Prediction folder to write."), QStringLiteral("DIR")});
+    parser.addOption({QStringLiteral("sets"), QStringLiteral("Conformal method of the sets: global (default) or classwise."), QStringLiteral("M")});
     if (auto code = parseArguments(parser, args, QStringLiteral("predict")))
         return *code;
     if (auto code = requireOptions(parser, QStringLiteral("predict"), {QStringLiteral("model"), QStringLiteral("data"), QStringLiteral("split"), QStringLiteral("out")}))
@@ -84,6 +89,22 @@ int runPredict(const QStringList &args)
     if (!loaded)
         return 1;
     const QDir outDir(parser.value(QStringLiteral("out")));
+    const QString setsMethod = parser.value(QStringLiteral("sets")).isEmpty() ? QStringLiteral("global") : parser.value(QStringLiteral("sets"));
+    if (setsMethod != QLatin1String("global") && setsMethod != QLatin1String("classwise"))
+        return usageError(parser, QStringLiteral("predict"), QStringLiteral("--sets: expected global or classwise"));
+    // Calibration stored by `xtas calibrate`, if any.
+    const QJsonObject calibration = loaded->model.bundle().calibration;
+    std::optional<ConformalThresholds> thresholds;
+    const double temperature = calibration.value(QStringLiteral("temperature")).toDouble(1.0);
+    if (calibration.contains(QStringLiteral("conformal"))) {
+        auto t = ConformalThresholds::fromJson(calibration.value(QStringLiteral("conformal")).toObject(), loaded->dataset.vocabulary.size(),
+                                               loaded->model.bundle().jsonPath());
+        if (!t) {
+            err() << "xtas predict: " << t.error() << "\n";
+            return 1;
+        }
+        thresholds = *t;
+    }
     installInterruptHandler();
     for (int i = 0; i < loaded->streams.names.size(); ++i) {
         if (interruptFlag().load())
@@ -97,6 +118,25 @@ int runPredict(const QStringList &args)
         Expected<void> ok = writeNpy(outDir.filePath(name + QStringLiteral(".logits.npy")), *logits);
         if (ok)
             ok = writeLabelFile(outDir.filePath(name + QStringLiteral(".txt")), Segmenter::argmax(*logits), loaded->dataset.vocabulary);
+        if (ok && thresholds) {
+            const FloatMatrix probs = softmaxColumns(*logits, temperature);
+            const ByteMatrix sets = predictionSets(probs, *thresholds, setsMethod == QLatin1String("global") ? ConformalMethod::Global : ConformalMethod::Classwise);
+            FloatMatrix confidence(1, probs.cols()), size(1, probs.cols());
+            for (int t = 0; t < probs.cols(); ++t) {
+                float best = 0, members = 0;
+                for (int c = 0; c < probs.rows(); ++c) {
+                    best = std::max(best, probs.at(c, t));
+                    members += sets.at(c, t);
+                }
+                confidence.set(0, t, best);
+                size.set(0, t, members);
+            }
+            ok = writeNpy(outDir.filePath(name + QStringLiteral(".confidence.npy")), confidence);
+            if (ok)
+                ok = writeNpy(outDir.filePath(name + QStringLiteral(".sets.npy")), sets);
+            if (ok)
+                ok = writeNpy(outDir.filePath(name + QStringLiteral(".setsize.npy")), size);
+        }
         if (!ok) {
             err() << "xtas predict: " << ok.error() << "\n";
             return 1;

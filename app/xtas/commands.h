@@ -14,5 +14,7 @@ int runTrain(const QStringList &args);
 int runPredict(const QStringList &args);
 int runEval(const QStringList &args);
 int runExperiment(const QStringList &args);
+int runConformal(const QStringList &args);
+int runCalibrate(const QStringList &args);
 
 } // namespace xtas::cli

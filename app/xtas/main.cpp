@@ -2,14 +2,21 @@
 #include "cliutil.h"
 #include "commands.h"
 
-#include <QCoreApplication>
+#include <QGuiApplication>
 
 #include <functional>
+#include <memory>
 #include <map>
 
 int main(int argc, char **argv)
 {
-    QCoreApplication app(argc, argv);
+    // Commands that draw plots need fonts, hence a GUI application, on the offscreen platform so
+    // no display is needed; the others stay plain console programs.
+    const QByteArray command = argc > 1 ? QByteArray(argv[1]) : QByteArray();
+    const bool plots = command == "conformal" || command == "experiment";
+    if (plots && qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
+        qputenv("QT_QPA_PLATFORM", "offscreen");
+    std::unique_ptr<QCoreApplication> app(plots ? new QGuiApplication(argc, argv) : new QCoreApplication(argc, argv));
     QCoreApplication::setApplicationName(QStringLiteral("xtas"));
     QCoreApplication::setApplicationVersion(QStringLiteral(XTAS_VERSION));
     using Command = std::function<int(const QStringList &)>;
@@ -20,6 +27,8 @@ int main(int argc, char **argv)
         {QStringLiteral("predict"), {xtas::cli::runPredict, QStringLiteral("write per-stream logits and labels of a model on a split")}},
         {QStringLiteral("eval"), {xtas::cli::runEval, QStringLiteral("score a model on a split")}},
         {QStringLiteral("experiment"), {xtas::cli::runExperiment, QStringLiteral("reproduce a table of the paper (transfer)")}},
+        {QStringLiteral("conformal"), {xtas::cli::runConformal, QStringLiteral("calibrate and audit conformal prediction sets from prediction folders")}},
+        {QStringLiteral("calibrate"), {xtas::cli::runCalibrate, QStringLiteral("fit temperature and conformal thresholds into a model bundle")}},
         {QStringLiteral("score"), {xtas::cli::runScore, QStringLiteral("score prediction files against ground truth (MS-TCN metrics)")}},
     };
     const QStringList args = QCoreApplication::arguments();

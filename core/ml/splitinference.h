@@ -1,0 +1,21 @@
+#pragma once
+// Running a model over a split: the logits of every stream with its labels, the input of
+// calibration, conformal prediction and evaluation.
+
+#include "common/expected.h"
+#include "data/dataset.h"
+#include "ml/segmenter.h"
+#include "uncertainty/temperaturescaling.h"
+
+namespace xtas {
+
+struct SplitLogits {
+    QStringList streams;
+    LabelledLogits data;
+};
+
+// Errors name the bundle or the file: vocabulary or feature dimension that differ from the model's,
+// an empty split, missing labels when `needLabels`.
+Expected<SplitLogits> splitLogits(const Segmenter &model, const Dataset &dataset, const QString &split, bool needLabels = true);
+
+} // namespace xtas
