@@ -5,6 +5,7 @@
 #include "data/labelfile.h"
 #include "eval/metrics.h"
 #include "ml/segmenter.h"
+#include "ml/splitinference.h"
 #include "ml/trainer.h"
 #include "ml/trainingset.h"
 #include "uncertainty/conformal.h"
@@ -160,31 +161,20 @@ int runEval(const QStringList &args)
         return *code;
     if (auto code = requireOptions(parser, QStringLiteral("eval"), {QStringLiteral("model"), QStringLiteral("data"), QStringLiteral("split")}))
         return *code;
-    auto loaded = load(parser, QStringLiteral("eval"), true);
-    if (!loaded)
+    setTorchThreads(parser.value(QStringLiteral("threads")).toInt());
+    auto model = Segmenter::load(parser.value(QStringLiteral("model")));
+    auto ds = model ? Dataset::open(parser.value(QStringLiteral("data"))) : Expected<Dataset>(Error{model.error()});
+    auto logits = ds ? splitLogits(*model, *ds, parser.value(QStringLiteral("split"))) : Expected<SplitLogits>(Error{ds.error()});
+    if (!logits) {
+        err() << "xtas eval: " << logits.error() << "\n";
         return 1;
-    std::vector<bool> background(std::size_t(loaded->dataset.vocabulary.size()), false);
-    for (int c = 0; c < loaded->dataset.vocabulary.size(); ++c)
-        background[std::size_t(c)] = loaded->dataset.vocabulary.isBackground(c);
-    MetricAccumulator metrics(background);
-    for (int i = 0; i < loaded->streams.names.size(); ++i) {
-        auto logits = loaded->model.logits(loaded->streams.features[std::size_t(i)], loaded->streams.names[i]);
-        if (!logits) {
-            err() << "xtas eval: " << logits.error() << "\n";
-            return 1;
-        }
-        (void)metrics.add(Segmenter::argmax(*logits), loaded->streams.labels[std::size_t(i)], loaded->streams.names[i]);
     }
-    const SegmentationScores s = metrics.scores();
+    const SegmentationScores s = scoreLogits(*logits, ds->vocabulary);
     if (parser.isSet(QStringLiteral("json"))) {
-        const QJsonObject o{{QStringLiteral("acc"), s.accuracy}, {QStringLiteral("edit"), s.edit},
-                            {QStringLiteral("f1_10"), s.f1[0]},  {QStringLiteral("f1_25"), s.f1[1]},
-                            {QStringLiteral("f1_50"), s.f1[2]},  {QStringLiteral("videos"), s.videos},
-                            {QStringLiteral("frames"), double(s.frames)}};
-        out() << QString::fromUtf8(QJsonDocument(o).toJson(QJsonDocument::Compact)) << "\n";
+        out() << QString::fromUtf8(QJsonDocument(s.toJson()).toJson(QJsonDocument::Compact)) << "\n";
     } else {
         out() << QStringLiteral("%1 on %2 (%3 videos, %4 frames): Acc %5  Edit %6  F1@10 %7  F1@25 %8  F1@50 %9\n")
-                     .arg(loaded->model.bundle().folder, parser.value(QStringLiteral("split"))).arg(s.videos).arg(s.frames)
+                     .arg(model->bundle().folder, parser.value(QStringLiteral("split"))).arg(s.videos).arg(s.frames)
                      .arg(s.accuracy, 0, 'f', 2).arg(s.edit, 0, 'f', 2).arg(s.f1[0], 0, 'f', 2).arg(s.f1[1], 0, 'f', 2).arg(s.f1[2], 0, 'f', 2);
     }
     out().flush();

@@ -49,11 +49,7 @@ int runScore(const QStringList &args)
     }
     const SegmentationScores &s = result->total;
     if (parser.isSet(QStringLiteral("json"))) {
-        const QJsonObject o{{QStringLiteral("acc"), s.accuracy},     {QStringLiteral("edit"), s.edit},
-                            {QStringLiteral("f1_10"), s.f1[0]},      {QStringLiteral("f1_25"), s.f1[1]},
-                            {QStringLiteral("f1_50"), s.f1[2]},      {QStringLiteral("videos"), s.videos},
-                            {QStringLiteral("frames"), double(s.frames)}};
-        out() << QString::fromUtf8(QJsonDocument(o).toJson(QJsonDocument::Compact)) << "\n";
+        out() << QString::fromUtf8(QJsonDocument(s.toJson()).toJson(QJsonDocument::Compact)) << "\n";
     } else {
         const auto row = [](const QString &name, const SegmentationScores &v) {
             return QStringLiteral("%1 %2 %3 %4 %5 %6\n")

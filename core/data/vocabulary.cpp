@@ -137,6 +137,14 @@ void Vocabulary::setColor(int id, const QColor &color) { m_colors.insert(id, col
 
 bool Vocabulary::isBackground(int id) const { return m_background.contains(name(id)); }
 
+std::vector<bool> Vocabulary::backgroundMask() const
+{
+    std::vector<bool> mask(std::size_t(size()), false);
+    for (int c = 0; c < size(); ++c)
+        mask[std::size_t(c)] = isBackground(c);
+    return mask;
+}
+
 std::vector<TaskStep> Vocabulary::steps() const
 {
     if (!m_steps.empty())

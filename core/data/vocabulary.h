@@ -51,6 +51,8 @@ public:
     const QStringList &background() const { return m_background; }
     void setBackground(const QStringList &labels) { m_background = labels; }
     bool isBackground(int id) const;
+    // background[c] for every class id, the form the metrics take.
+    std::vector<bool> backgroundMask() const;
 
     // Task steps; when none were given every action is its own step.
     std::vector<TaskStep> steps() const;

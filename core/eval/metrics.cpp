@@ -116,6 +116,13 @@ Expected<void> MetricAccumulator::add(const FrameLabels &prediction, const Frame
     return {};
 }
 
+QJsonObject SegmentationScores::toJson() const
+{
+    return {{QStringLiteral("acc"), accuracy},   {QStringLiteral("edit"), edit},     {QStringLiteral("f1_10"), f1[0]},
+            {QStringLiteral("f1_25"), f1[1]},    {QStringLiteral("f1_50"), f1[2]},   {QStringLiteral("videos"), videos},
+            {QStringLiteral("frames"), double(frames)}};
+}
+
 SegmentationScores MetricAccumulator::scores() const
 {
     SegmentationScores s;

@@ -9,6 +9,7 @@
 #include "common/expected.h"
 #include "data/segments.h"
 
+#include <QJsonObject>
 #include <QString>
 
 #include <array>
@@ -49,6 +50,8 @@ struct SegmentationScores {
     std::array<double, 3> f1{}; // at kF1Overlaps, x100
     int videos = 0;
     long long frames = 0;
+    // {"acc", "edit", "f1_10", "f1_25", "f1_50", "videos", "frames"}, as `xtas score --json` prints.
+    QJsonObject toJson() const;
 };
 
 // Adds videos one at a time, then reports the dataset scores.

@@ -4,6 +4,7 @@
 #include "data/dataset.h"
 #include "eval/seedstats.h"
 #include "ml/segmenter.h"
+#include "ml/splitinference.h"
 #include "ml/trainer.h"
 #include "ml/trainingset.h"
 
@@ -18,7 +19,7 @@ namespace xtas {
 namespace {
 
 struct Splits {
-    TrainingSet handTrain, handVal, robotTrain, robotVal, robotTest;
+    TrainingSet handTrain, handVal, robotTrain, robotVal;
 };
 
 Expected<Splits> loadSplits(const Dataset &ds)
@@ -27,42 +28,31 @@ Expected<Splits> loadSplits(const Dataset &ds)
     const std::pair<QString, TrainingSet *> wanted[] = {{QStringLiteral("hand_train"), &s.handTrain},
                                                         {QStringLiteral("hand_val"), &s.handVal},
                                                         {QStringLiteral("robot_train"), &s.robotTrain},
-                                                        {QStringLiteral("robot_val"), &s.robotVal},
-                                                        {QStringLiteral("robot_test"), &s.robotTest}};
+                                                        {QStringLiteral("robot_val"), &s.robotVal}};
     for (const auto &[name, set] : wanted) {
         auto loaded = loadTrainingSet(ds, name);
         if (!loaded)
             return Error{loaded.error()};
         *set = std::move(*loaded);
     }
+    // The test split is read when the models are evaluated; fail before any training if it is empty.
+    if (ds.streamsInSplit(QStringLiteral("robot_test")).empty())
+        return makeError(QStringLiteral("%1: the split \"robot_test\" has no streams").arg(ds.root));
     return s;
-}
-
-QJsonObject scoresJson(const SegmentationScores &s)
-{
-    return {{QStringLiteral("acc"), s.accuracy}, {QStringLiteral("edit"), s.edit}, {QStringLiteral("f1_10"), s.f1[0]},
-            {QStringLiteral("f1_25"), s.f1[1]},  {QStringLiteral("f1_50"), s.f1[2]}};
 }
 
 // Edit, F1@10, F1@25, F1@50, Acc: the paper's column order.
 std::vector<double> columns(const SegmentationScores &s) { return {s.edit, s.f1[0], s.f1[1], s.f1[2], s.accuracy}; }
 
-Expected<SegmentationScores> evaluate(const QString &bundle, const TrainingSet &test, const Vocabulary &vocab)
+Expected<SegmentationScores> evaluate(const QString &bundle, const Dataset &ds)
 {
     auto model = Segmenter::load(bundle);
     if (!model)
         return Error{model.error()};
-    std::vector<bool> background(std::size_t(vocab.size()), false);
-    for (int c = 0; c < vocab.size(); ++c)
-        background[std::size_t(c)] = vocab.isBackground(c);
-    MetricAccumulator metrics(background);
-    for (int i = 0; i < test.names.size(); ++i) {
-        auto logits = model->logits(test.features[std::size_t(i)], test.names[i]);
-        if (!logits)
-            return Error{logits.error()};
-        (void)metrics.add(Segmenter::argmax(*logits), test.labels[std::size_t(i)], test.names[i]);
-    }
-    return metrics.scores();
+    auto logits = splitLogits(*model, ds, QStringLiteral("robot_test"));
+    if (!logits)
+        return Error{logits.error()};
+    return scoreLogits(*logits, ds.vocabulary);
 }
 
 } // namespace
@@ -139,7 +129,7 @@ Expected<TransferReport> runTransferExperiment(const TransferOptions &options, c
                 if (!trained)
                     return Error{trained.error()};
             }
-            auto scores = evaluate(bundle, splits->robotTest, ds->vocabulary);
+            auto scores = evaluate(bundle, *ds);
             if (!scores)
                 return Error{scores.error()};
             log(QStringLiteral("%1, seed %2 on robot_test: Edit %3 F1@50 %4 Acc %5")
@@ -182,7 +172,7 @@ Expected<TransferReport> runTransferExperiment(const TransferOptions &options, c
             const std::vector<double> v = columns(row.perSeed[i]);
             csv += QStringLiteral("%1,%2,%3,%4,%5,%6,%7\n").arg(row.method).arg(options.seeds[i]).arg(v[0], 0, 'f', 4)
                        .arg(v[1], 0, 'f', 4).arg(v[2], 0, 'f', 4).arg(v[3], 0, 'f', 4).arg(v[4], 0, 'f', 4);
-            QJsonObject o = scoresJson(row.perSeed[i]);
+            QJsonObject o = row.perSeed[i].toJson();
             o.insert(QStringLiteral("seed"), double(options.seeds[i]));
             o.insert(QStringLiteral("bundle"), row.bundles[i]);
             o.insert(QStringLiteral("command"), row.commands[i]);

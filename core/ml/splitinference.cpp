@@ -23,4 +23,12 @@ Expected<SplitLogits> splitLogits(const Segmenter &model, const Dataset &dataset
     return out;
 }
 
+SegmentationScores scoreLogits(const SplitLogits &logits, const Vocabulary &vocabulary)
+{
+    MetricAccumulator metrics(vocabulary.backgroundMask());
+    for (int i = 0; i < logits.streams.size(); ++i)
+        (void)metrics.add(Segmenter::argmax(logits.data.logits[std::size_t(i)]), logits.data.labels[std::size_t(i)], logits.streams[i]);
+    return metrics.scores();
+}
+
 } // namespace xtas

@@ -4,6 +4,7 @@
 
 #include "common/expected.h"
 #include "data/dataset.h"
+#include "eval/metrics.h"
 #include "ml/segmenter.h"
 #include "uncertainty/temperaturescaling.h"
 
@@ -17,5 +18,8 @@ struct SplitLogits {
 // Errors name the bundle or the file: vocabulary or feature dimension that differ from the model's,
 // an empty split, missing labels when `needLabels`.
 Expected<SplitLogits> splitLogits(const Segmenter &model, const Dataset &dataset, const QString &split, bool needLabels = true);
+
+// The MS-TCN metrics of the argmax predictions against the labels (the vocabulary's background).
+SegmentationScores scoreLogits(const SplitLogits &logits, const Vocabulary &vocabulary);
 
 } // namespace xtas

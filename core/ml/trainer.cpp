@@ -77,10 +77,7 @@ QJsonObject evaluate(ml::SegmentationNet &net, const TrainingSet &set, const Voc
 {
     torch::NoGradGuard noGrad;
     net->eval();
-    std::vector<bool> background(std::size_t(vocab.size()), false);
-    for (int c = 0; c < vocab.size(); ++c)
-        background[std::size_t(c)] = vocab.isBackground(c);
-    MetricAccumulator metrics(background);
+    MetricAccumulator metrics(vocab.backgroundMask());
     double loss = 0;
     for (int i = 0; i < int(set.names.size()); ++i) {
         const Batch b = makeBatch(set, {i});
