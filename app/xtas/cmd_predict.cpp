@@ -3,11 +3,9 @@
 
 #include "data/dataset.h"
 #include "data/labelfile.h"
-#include "eval/metrics.h"
 #include "ml/segmenter.h"
 #include "ml/splitinference.h"
 #include "ml/trainer.h"
-#include "ml/trainingset.h"
 #include "uncertainty/conformal.h"
 #include "uncertainty/temperaturescaling.h"
 
@@ -22,34 +20,22 @@ namespace {
 struct Loaded {
     Segmenter model;
     Dataset dataset;
-    TrainingSet streams;
+    SplitLogits split;
 };
 
-// The model, the dataset and the split's features (and labels when `needLabels`), checked against
-// each other; prints the error and returns nothing on failure.
+// The model, the dataset and the model's logits on the split (with labels when `needLabels`);
+// prints the error and returns nothing on failure.
 std::optional<Loaded> load(const QCommandLineParser &parser, const QString &command, bool needLabels)
 {
     setTorchThreads(parser.value(QStringLiteral("threads")).toInt());
     auto model = Segmenter::load(parser.value(QStringLiteral("model")));
-    if (!model) {
-        err() << "xtas " << command << ": " << model.error() << "\n";
+    auto ds = model ? Dataset::open(parser.value(QStringLiteral("data"))) : Expected<Dataset>(Error{model.error()});
+    auto split = ds ? splitLogits(*model, *ds, parser.value(QStringLiteral("split")), needLabels) : Expected<SplitLogits>(Error{ds.error()});
+    if (!split) {
+        err() << "xtas " << command << ": " << split.error() << "\n";
         return std::nullopt;
     }
-    auto ds = Dataset::open(parser.value(QStringLiteral("data")));
-    if (!ds) {
-        err() << "xtas " << command << ": " << ds.error() << "\n";
-        return std::nullopt;
-    }
-    if (const QString bad = model->vocabularyMismatch(ds->vocabulary.names()); !bad.isEmpty()) {
-        err() << "xtas " << command << ": " << bad << "\n";
-        return std::nullopt;
-    }
-    auto set = loadTrainingSet(*ds, parser.value(QStringLiteral("split")), model->bundle().config.featureDim, needLabels);
-    if (!set) {
-        err() << "xtas " << command << ": " << set.error() << "\n";
-        return std::nullopt;
-    }
-    return Loaded{std::move(*model), std::move(*ds), std::move(*set)};
+    return Loaded{std::move(*model), std::move(*ds), std::move(*split)};
 }
 
 void addModelOptions(QCommandLineParser &parser)
@@ -106,16 +92,10 @@ int runPredict(const QStringList &args)
         }
         thresholds = *t;
     }
-    installInterruptHandler();
-    for (int i = 0; i < loaded->streams.names.size(); ++i) {
-        if (interruptFlag().load())
-            return 130;
-        const QString &name = loaded->streams.names[i];
-        auto logits = loaded->model.logits(loaded->streams.features[std::size_t(i)], name);
-        if (!logits) {
-            err() << "xtas predict: " << logits.error() << "\n";
-            return 1;
-        }
+    const SplitLogits &split = loaded->split;
+    for (int i = 0; i < split.streams.size(); ++i) {
+        const QString &name = split.streams[i];
+        const FloatMatrix *logits = &split.data.logits[std::size_t(i)];
         Expected<void> ok = writeNpy(outDir.filePath(name + QStringLiteral(".logits.npy")), *logits);
         if (ok)
             ok = writeLabelFile(outDir.filePath(name + QStringLiteral(".txt")), Segmenter::argmax(*logits), loaded->dataset.vocabulary);
@@ -142,7 +122,7 @@ int runPredict(const QStringList &args)
             err() << "xtas predict: " << ok.error() << "\n";
             return 1;
         }
-        err() << QStringLiteral("[%1/%2] %3 (%4 frames)\n").arg(i + 1).arg(loaded->streams.names.size()).arg(name).arg(logits->cols());
+        err() << QStringLiteral("[%1/%2] %3 (%4 frames)\n").arg(i + 1).arg(split.streams.size()).arg(name).arg(logits->cols());
         err().flush();
     }
     out().flush();
@@ -161,20 +141,15 @@ int runEval(const QStringList &args)
         return *code;
     if (auto code = requireOptions(parser, QStringLiteral("eval"), {QStringLiteral("model"), QStringLiteral("data"), QStringLiteral("split")}))
         return *code;
-    setTorchThreads(parser.value(QStringLiteral("threads")).toInt());
-    auto model = Segmenter::load(parser.value(QStringLiteral("model")));
-    auto ds = model ? Dataset::open(parser.value(QStringLiteral("data"))) : Expected<Dataset>(Error{model.error()});
-    auto logits = ds ? splitLogits(*model, *ds, parser.value(QStringLiteral("split"))) : Expected<SplitLogits>(Error{ds.error()});
-    if (!logits) {
-        err() << "xtas eval: " << logits.error() << "\n";
+    auto loaded = load(parser, QStringLiteral("eval"), true);
+    if (!loaded)
         return 1;
-    }
-    const SegmentationScores s = scoreLogits(*logits, ds->vocabulary);
+    const SegmentationScores s = scoreLogits(loaded->split, loaded->dataset.vocabulary);
     if (parser.isSet(QStringLiteral("json"))) {
         out() << QString::fromUtf8(QJsonDocument(s.toJson()).toJson(QJsonDocument::Compact)) << "\n";
     } else {
         out() << QStringLiteral("%1 on %2 (%3 videos, %4 frames): Acc %5  Edit %6  F1@10 %7  F1@25 %8  F1@50 %9\n")
-                     .arg(model->bundle().folder, parser.value(QStringLiteral("split"))).arg(s.videos).arg(s.frames)
+                     .arg(loaded->model.bundle().folder, parser.value(QStringLiteral("split"))).arg(s.videos).arg(s.frames)
                      .arg(s.accuracy, 0, 'f', 2).arg(s.edit, 0, 'f', 2).arg(s.f1[0], 0, 'f', 2).arg(s.f1[1], 0, 'f', 2).arg(s.f1[2], 0, 'f', 2);
     }
     out().flush();
