@@ -19,6 +19,11 @@ add_library(xtas_core STATIC
   uncertainty/conformal.h uncertainty/conformal.cpp
   uncertainty/predictionfolder.h uncertainty/predictionfolder.cpp
   uncertainty/conformalstudy.h uncertainty/conformalstudy.cpp
+  vlm/answerparser.h vlm/answerparser.cpp
+  vlm/flagging.h vlm/flagging.cpp
+  vlm/contextwindow.h vlm/contextwindow.cpp
+  vlm/prompts.h vlm/prompts.cpp
+  vlm/acceptance.h vlm/acceptance.cpp
   media/videoprobe.h media/videoprobe.cpp
   media/videoframereader.h media/videoframereader.cpp
   synth/synthconfig.h synth/synthconfig.cpp

@@ -30,6 +30,7 @@ xtas_add_test(test_videoframereader SOURCES test_videoframereader.cpp LIBS xtas_
 xtas_add_test(test_metrics SOURCES test_metrics.cpp LIBS xtas_core)
 xtas_add_test(test_ml SOURCES test_ml.cpp LIBS xtas_ml)
 xtas_add_test(test_uncertainty SOURCES test_uncertainty.cpp LIBS xtas_core)
+xtas_add_test(test_vlm SOURCES test_vlm.cpp LIBS xtas_core)
 xtas_add_test(test_cli SOURCES test_cli.cpp LIBS xtas_core)
 add_dependencies(test_cli xtas)
 xtas_add_test(test_cli_engine SOURCES test_cli_engine.cpp LIBS xtas_core)
