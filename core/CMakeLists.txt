@@ -24,6 +24,7 @@ add_library(xtas_core STATIC
   vlm/contextwindow.h vlm/contextwindow.cpp
   vlm/prompts.h vlm/prompts.cpp
   vlm/acceptance.h vlm/acceptance.cpp
+  vlm/vlmclient.h vlm/vlmclient.cpp
   media/videoprobe.h media/videoprobe.cpp
   media/videoframereader.h media/videoframereader.cpp
   synth/synthconfig.h synth/synthconfig.cpp
@@ -33,7 +34,7 @@ add_library(xtas_core STATIC
   synth/synthesizer.h synth/synthesizer.cpp
 )
 target_include_directories(xtas_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(xtas_core PUBLIC Qt6::Core Qt6::Gui PRIVATE ${OpenCV_LIBS} Eigen3::Eigen)
+target_link_libraries(xtas_core PUBLIC Qt6::Core Qt6::Gui Qt6::Network PRIVATE ${OpenCV_LIBS} Eigen3::Eigen)
 target_include_directories(xtas_core PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(xtas_core PRIVATE ${XTAS_WARNING_FLAGS})
 

@@ -16,7 +16,7 @@ packages=(
   qt6-base-dev qt6-base-dev-tools libgl-dev
   libopencv-dev libeigen3-dev libbenchmark-dev
   libtorch-dev libopenblas0-openmp
-  python3 python3-numpy fonts-dejavu-core
+  python3 python3-numpy python3-yaml fonts-dejavu-core
 )
 
 install_missing() {
