@@ -25,6 +25,7 @@ add_library(xtas_core STATIC
   vlm/prompts.h vlm/prompts.cpp
   vlm/acceptance.h vlm/acceptance.cpp
   vlm/vlmclient.h vlm/vlmclient.cpp
+  vlm/vlmcorrection.h vlm/vlmcorrection.cpp
   media/videoprobe.h media/videoprobe.cpp
   media/videoframereader.h media/videoframereader.cpp
   synth/synthconfig.h synth/synthconfig.cpp

@@ -16,5 +16,6 @@ int runEval(const QStringList &args);
 int runExperiment(const QStringList &args);
 int runConformal(const QStringList &args);
 int runCalibrate(const QStringList &args);
+int runVlm(const QStringList &args);
 
 } // namespace xtas::cli

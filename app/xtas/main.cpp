@@ -29,6 +29,7 @@ int main(int argc, char **argv)
         {QStringLiteral("experiment"), {xtas::cli::runExperiment, QStringLiteral("reproduce a table of the paper (transfer)")}},
         {QStringLiteral("conformal"), {xtas::cli::runConformal, QStringLiteral("calibrate and audit conformal prediction sets from prediction folders")}},
         {QStringLiteral("calibrate"), {xtas::cli::runCalibrate, QStringLiteral("fit temperature and conformal thresholds into a model bundle")}},
+        {QStringLiteral("vlm"), {xtas::cli::runVlm, QStringLiteral("ask a vision-language model about uncertain segments")}},
         {QStringLiteral("score"), {xtas::cli::runScore, QStringLiteral("score prediction files against ground truth (MS-TCN metrics)")}},
     };
     const QStringList args = QCoreApplication::arguments();
