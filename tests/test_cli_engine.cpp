@@ -95,6 +95,37 @@ private Q_SLOTS:
             QVERIFY2(std::abs(s.value(QLatin1String(key)).toDouble() - e.value(QLatin1String(key)).toDouble()) < 1e-9, key);
     }
 
+    void vlmSimulatedOnPredictions()
+    {
+        const QString pred = m_dir.filePath(QStringLiteral("pred")), out = m_dir.filePath(QStringLiteral("vlm"));
+        const Run r = runXtas({QStringLiteral("vlm"), QStringLiteral("--data"), m_data, QStringLiteral("--pred"), pred, QStringLiteral("--split"),
+                               QStringLiteral("robot_test"), QStringLiteral("--endpoint"), QStringLiteral("simulate:accuracy=0.6"), QStringLiteral("--out"), out,
+                               QStringLiteral("--json")});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QVERIFY(r.err.contains(QStringLiteral("SIMULATED VLM")));
+        const QJsonObject j = readJson(out + QStringLiteral("/suggestions.json"));
+        QVERIFY(j.value(QStringLiteral("simulated")).toBool());
+        QCOMPARE(j.value(QStringLiteral("rule")).toString(), QStringLiteral("edit-safe"));
+        const QJsonArray streams = j.value(QStringLiteral("streams")).toArray();
+        QCOMPARE(streams.size(), 2);
+        for (const QJsonValue &v : streams) {
+            const QJsonObject s = v.toObject();
+            for (const char *key : {"stream", "flagged", "queries", "edit_before", "edit_after", "accepted", "suggestions"})
+                QVERIFY2(s.contains(QLatin1String(key)), key);
+            QVERIFY(s.value(QStringLiteral("edit_after")).toDouble() >= s.value(QStringLiteral("edit_before")).toDouble()); // edit-safe
+            for (const QJsonValue &sv : s.value(QStringLiteral("suggestions")).toArray())
+                for (const char *key : {"start", "end", "mode", "current", "suggested", "accepted", "answer"})
+                    QVERIFY2(sv.toObject().contains(QLatin1String(key)), key);
+            QVERIFY(QFileInfo::exists(out + QLatin1Char('/') + s.value(QStringLiteral("stream")).toString() + QStringLiteral(".txt")));
+        }
+        // set-safe needs conformal thresholds; a bad endpoint is a usage error.
+        QCOMPARE(runXtas({QStringLiteral("vlm"), QStringLiteral("--data"), m_data, QStringLiteral("--pred"), pred, QStringLiteral("--split"), QStringLiteral("robot_test"),
+                          QStringLiteral("--endpoint"), QStringLiteral("simulate:accuracy=0.6"), QStringLiteral("--accept"), QStringLiteral("set-safe"),
+                          QStringLiteral("--out"), out}).code, 2);
+        QCOMPARE(runXtas({QStringLiteral("vlm"), QStringLiteral("--data"), m_data, QStringLiteral("--pred"), pred, QStringLiteral("--split"), QStringLiteral("robot_test"),
+                          QStringLiteral("--endpoint"), QStringLiteral("gopher://x"), QStringLiteral("--out"), out}).code, 2);
+    }
+
     void fineTuneRecordsItsSource()
     {
         const QString ft = m_dir.filePath(QStringLiteral("ft"));
@@ -271,24 +302,29 @@ private Q_SLOTS:
     {
         const QString out = m_dir.filePath(QStringLiteral("transfer"));
         const Run r = runXtas({QStringLiteral("experiment"), QStringLiteral("transfer"), QStringLiteral("--data"), m_data, QStringLiteral("--seeds"),
-                               QStringLiteral("1,2"), QStringLiteral("--epochs"), QStringLiteral("1"), QStringLiteral("--out"), out});
+                               QStringLiteral("1,2"), QStringLiteral("--epochs"), QStringLiteral("1"), QStringLiteral("--out"), out,
+                               QStringLiteral("--vlm"), QStringLiteral("simulate:accuracy=0.8")});
         QVERIFY2(r.code == 0, qPrintable(r.err));
         QVERIFY(r.out.contains(QStringLiteral("| Hand-Only |")));
         QVERIFY(r.out.contains(QStringLiteral("| Human-to-Robot |")));
         QVERIFY(r.out.contains(QStringLiteral("synthetic data")));
         const QJsonObject j = readJson(out + QStringLiteral("/transfer.json"));
         const QJsonArray rows = j.value(QStringLiteral("rows")).toArray();
-        QCOMPARE(rows.size(), 3);
+        QCOMPARE(rows.size(), 4);
+        QCOMPARE(rows[3].toObject().value(QStringLiteral("method")).toString(), QStringLiteral("+ VLM (simulated)"));
+        QVERIFY(j.value(QStringLiteral("vlm")).toString().contains(QStringLiteral("SIMULATED")));
+        QVERIFY(r.out.contains(QStringLiteral("| + VLM (simulated) |")));
         QCOMPARE(rows[2].toObject().value(QStringLiteral("seeds")).toArray().size(), 2);
         QVERIFY(rows[2].toObject().value(QStringLiteral("seeds")).toArray()[0].toObject().value(QStringLiteral("command")).toString().contains(QStringLiteral("--init")));
         // The fine-tuned run starts from that seed's Hand-Only bundle.
         QCOMPARE(readJson(out + QStringLiteral("/bundles/human_to_robot_s1/model.json")).value(QStringLiteral("init")).toString(),
                  QFileInfo(out + QStringLiteral("/bundles/hand_only_s1")).absoluteFilePath());
         const QString csv = QString::fromUtf8(xtas::test::readFile(out + QStringLiteral("/transfer.csv")));
-        QCOMPARE(csv.count(QLatin1Char('\n')), 1 + 3 * 2);
+        QCOMPARE(csv.count(QLatin1Char('\n')), 1 + 4 * 2);
         // Rerunning reuses the finished runs.
         const Run again = runXtas({QStringLiteral("experiment"), QStringLiteral("transfer"), QStringLiteral("--data"), m_data, QStringLiteral("--seeds"),
-                                   QStringLiteral("1,2"), QStringLiteral("--epochs"), QStringLiteral("1"), QStringLiteral("--out"), out});
+                                   QStringLiteral("1,2"), QStringLiteral("--epochs"), QStringLiteral("1"), QStringLiteral("--out"), out,
+                                   QStringLiteral("--vlm"), QStringLiteral("simulate:accuracy=0.8")});
         QCOMPARE(again.code, 0);
         QCOMPARE(again.err.count(QStringLiteral("reusing the finished")), 6);
         QCOMPARE(again.out.section(QStringLiteral("Produced by"), 0, 0), r.out.section(QStringLiteral("Produced by"), 0, 0));

@@ -26,6 +26,8 @@ int runTransfer(const QStringList &args)
     parser.addOption({QStringLiteral("arch"), QStringLiteral("Architecture (mstcnpp)."), QStringLiteral("A")});
     parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("out"), QStringLiteral("Output folder."), QStringLiteral("DIR")});
+    parser.addOption({QStringLiteral("vlm"), QStringLiteral("Add the + VLM row: an endpoint, or simulate:accuracy=0.6."), QStringLiteral("URL")});
+    parser.addOption({QStringLiteral("vlm-model"), QStringLiteral("Model name for a VLM endpoint."), QStringLiteral("NAME")});
     if (auto code = parseArguments(parser, args, QStringLiteral("experiment transfer")))
         return *code;
     if (!parser.isSet(QStringLiteral("data")) || !parser.isSet(QStringLiteral("out")))
@@ -33,6 +35,8 @@ int runTransfer(const QStringList &args)
     TransferOptions o;
     o.dataset = parser.value(QStringLiteral("data"));
     o.outDir = parser.value(QStringLiteral("out"));
+    o.vlmEndpoint = parser.value(QStringLiteral("vlm"));
+    o.vlmModel = parser.value(QStringLiteral("vlm-model"));
     if (parser.isSet(QStringLiteral("seeds"))) {
         o.seeds.clear();
         for (const QString &s : parser.value(QStringLiteral("seeds")).split(QLatin1Char(','), Qt::SkipEmptyParts)) {

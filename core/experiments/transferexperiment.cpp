@@ -7,6 +7,7 @@
 #include "ml/splitinference.h"
 #include "ml/trainer.h"
 #include "ml/trainingset.h"
+#include "vlm/vlmcorrection.h"
 
 #include <QDir>
 #include <QFileInfo>
@@ -55,6 +56,41 @@ Expected<SegmentationScores> evaluate(const QString &bundle, const Dataset &ds)
     return scoreLogits(*logits, ds.vocabulary);
 }
 
+// The Human-to-Robot model's robot_test predictions corrected by the VLM (edit-safe).
+Expected<SegmentationScores> evaluateWithVlm(const QString &bundle, const Dataset &ds, VlmBackend &backend)
+{
+    auto model = Segmenter::load(bundle);
+    if (!model)
+        return Error{model.error()};
+    auto val = splitLogits(*model, ds, QStringLiteral("robot_val"));
+    if (!val)
+        return Error{val.error()};
+    auto test = splitLogits(*model, ds, QStringLiteral("robot_test"));
+    if (!test)
+        return Error{test.error()};
+    const double temperature = fitTemperature(val->data).temperature;
+    MetricAccumulator metrics(ds.vocabulary.backgroundMask());
+    for (int i = 0; i < test->streams.size(); ++i) {
+        StreamForCorrection s;
+        s.name = test->streams[i];
+        s.prediction = Segmenter::argmax(test->data.logits[std::size_t(i)]);
+        const FloatMatrix probs = softmaxColumns(test->data.logits[std::size_t(i)], temperature);
+        for (int t = 0; t < probs.cols(); ++t) {
+            float best = 0;
+            for (int c = 0; c < probs.rows(); ++c)
+                best = std::max(best, probs.at(c, t));
+            s.confidence.push_back(best);
+        }
+        s.truth = test->data.labels[std::size_t(i)];
+        s.video = ds.absolutePath(ds.stream(ds.find(s.name)).video);
+        auto corrected = correctStream(s, ds.vocabulary, backend, CorrectionOptions{});
+        if (!corrected)
+            return Error{corrected.error()};
+        (void)metrics.add(corrected->corrected, *s.truth, s.name);
+    }
+    return metrics.scores();
+}
+
 } // namespace
 
 Expected<TransferReport> runTransferExperiment(const TransferOptions &options, const std::function<void(const QString &)> &log,
@@ -84,6 +120,17 @@ Expected<TransferReport> runTransferExperiment(const TransferOptions &options, c
     TransferReport report;
     for (const Method &m : methods)
         report.rows.push_back({m.name, {}, {}, {}});
+    std::unique_ptr<VlmBackend> vlm;
+    if (!options.vlmEndpoint.isEmpty()) {
+        VlmOptions vlmOptions;
+        vlmOptions.model = options.vlmModel;
+        vlmOptions.cacheDir = out.filePath(QStringLiteral("vlm-cache"));
+        auto backend = makeVlmBackend(options.vlmEndpoint, vlmOptions, ds->vocabulary);
+        if (!backend)
+            return Error{backend.error()};
+        vlm = std::move(*backend);
+        report.rows.push_back({QStringLiteral("+ VLM") + (vlm->needsImages() ? QString() : QStringLiteral(" (simulated)")), {}, {}, {}});
+    }
 
     for (const std::uint64_t seed : options.seeds) {
         for (std::size_t r = 0; r < std::size(methods); ++r) {
@@ -138,6 +185,19 @@ Expected<TransferReport> runTransferExperiment(const TransferOptions &options, c
             row.perSeed.push_back(*scores);
             row.bundles.push_back(bundle);
             row.commands.push_back(command);
+            if (vlm && m.fromHand) {
+                auto corrected = evaluateWithVlm(bundle, *ds, *vlm);
+                if (!corrected)
+                    return Error{corrected.error()};
+                log(QStringLiteral("+ VLM, seed %1 on robot_test: Edit %2 F1@50 %3 Acc %4 (%5)")
+                        .arg(seed).arg(corrected->edit, 0, 'f', 2).arg(corrected->f1[2], 0, 'f', 2).arg(corrected->accuracy, 0, 'f', 2).arg(vlm->describe()));
+                TransferRow &vlmRow = report.rows.back();
+                vlmRow.perSeed.push_back(*corrected);
+                vlmRow.bundles.push_back(bundle);
+                vlmRow.commands.push_back(QStringLiteral("xtas predict --model %1 --data %2 --split robot_test --out PRED && "
+                                                         "xtas vlm --data %2 --pred PRED --split robot_test --endpoint %3 --accept edit-safe --out VLM")
+                                              .arg(bundle, ds->root, options.vlmEndpoint));
+            }
         }
     }
 
@@ -150,6 +210,8 @@ Expected<TransferReport> runTransferExperiment(const TransferOptions &options, c
     md += QStringLiteral("Dataset: `%1`%2. Seeds %3, %4 epochs, %5, mean +- sample std over seeds.\n\n")
               .arg(ds->root, synthetic ? QStringLiteral(" (**synthetic data**, `xtas synth`)") : QString(), seedList.join(QStringLiteral(", ")))
               .arg(options.epochs).arg(options.config.arch);
+    if (vlm)
+        md += QStringLiteral("The + VLM row: %1; edit-safe acceptance (an audit rule that uses the ground truth).\n\n").arg(vlm->describe());
     md += QStringLiteral("| Method | Edit | F1@10 | F1@25 | F1@50 | Acc |\n|---|---|---|---|---|---|\n");
     QString csv = QStringLiteral("method,seed,edit,f1_10,f1_25,f1_50,acc\n");
     QJsonArray rowsJson;
@@ -194,6 +256,7 @@ Expected<TransferReport> runTransferExperiment(const TransferOptions &options, c
                            {QStringLiteral("config"), options.config.toJson()},
                            {QStringLiteral("command"), options.commandLine},
                            {QStringLiteral("test_split"), QStringLiteral("robot_test")},
+                           {QStringLiteral("vlm"), vlm ? QJsonValue(vlm->describe()) : QJsonValue()},
                            {QStringLiteral("rows"), rowsJson}};
     report.markdown = md;
     report.csv = csv;

@@ -27,6 +27,11 @@ struct TransferOptions {
     ModelConfig config = ModelConfig::defaults(QStringLiteral("mstcnpp"));
     QString outDir;
     QString commandLine; // how the experiment was started, recorded in the reports
+    // Adds the "+ VLM" row: the Human-to-Robot predictions corrected by this VLM endpoint (or
+    // "simulate:accuracy=0.6") under the edit-safe rule, confidence from a temperature fitted on
+    // robot_val. Empty: no such row.
+    QString vlmEndpoint;
+    QString vlmModel;
 };
 
 struct TransferRow {
