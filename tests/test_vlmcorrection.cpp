@@ -125,6 +125,7 @@ private Q_SLOTS:
         QCOMPARE(j.value(QStringLiteral("flagged")).toInt(), 2);
         QCOMPARE(j.value(QStringLiteral("accepted")).toInt(), 2);
         QCOMPARE(j.value(QStringLiteral("suggestions")).toArray()[1].toObject().value(QStringLiteral("suggested")).toString(), right);
+        QCOMPARE(j.value(QStringLiteral("suggestions")).toArray()[1].toObject().value(QStringLiteral("finish_reason")).toString(), QStringLiteral("stop"));
     }
 
     void nonsenseAndSilenceAreRecorded()

@@ -190,6 +190,7 @@ Expected<StreamCorrection> correctStream(const StreamForCorrection &stream, cons
         SuggestionRecord r;
         r.mode = modes[i];
         r.seconds = answers[i].seconds;
+        r.finishReason = answers[i].finishReason;
         r.suggestion.segment = segments[i];
         if (!answers[i].ok) {
             r.answer = QStringLiteral("(no answer: %1)").arg(answers[i].error);
@@ -225,6 +226,7 @@ QJsonObject StreamCorrection::toJson(const Vocabulary &vocabulary) const
                                 {QStringLiteral("suggested"), r.suggestion.suggested >= 0 ? QJsonValue(vocabulary.name(r.suggestion.suggested)) : QJsonValue()},
                                 {QStringLiteral("accepted"), r.suggestion.accepted},
                                 {QStringLiteral("answer"), r.answer},
+                                {QStringLiteral("finish_reason"), r.finishReason},
                                 {QStringLiteral("seconds"), r.seconds}});
     }
     return {{QStringLiteral("stream"), stream},
