@@ -153,7 +153,7 @@ private Q_SLOTS:
         VlmClient client(fastOptions(server.endpoint()));
         const QByteArray good = R"({"choices":[{"message":{"content":"ACTION: idle"},"finish_reason":"stop"}]})";
         // 500 twice, then an answer: retried with back-off.
-        server.script = {{500, "text/plain", "overloaded"}, {503, "text/plain", "busy"}, {200, "application/json", good}};
+        server.script = {{500, "text/plain", "overloaded"}, {429, "application/json", R"({"error":{"message":"rate limited"}})"}, {200, "application/json", good}};
         VlmAnswer a = client.ask({query(QStringLiteral("retry"))})[0];
         QVERIFY2(a.ok, qPrintable(a.error));
         QCOMPARE(a.attempts, 3);

@@ -77,7 +77,7 @@ VlmAnswer parseEventStream(const QByteArray &body)
 
 bool retryable(const VlmAnswer &a, int status, QNetworkReply::NetworkError error)
 {
-    if (status >= 500)
+    if (status >= 500 || status == 429) // server trouble, or "too many requests": wait and try again
         return true;
     return status == 0 && error != QNetworkReply::NoError && !a.ok;
 }

@@ -2,7 +2,7 @@
 // VlmClient: questions with images to any OpenAI-compatible chat-completions server (vLLM,
 // llama.cpp's llama-server, Ollama, LM Studio, hosted APIs). POST {endpoint}/chat/completions with
 // one user message (the text, then the images as base64 JPEG data URIs), temperature 0, a token
-// cap, a timeout, retries with exponential back-off on 5xx and connection errors, a limit on
+// cap, a timeout, retries with exponential back-off on 5xx, 429 and connection errors, a limit on
 // concurrent requests, and an answer cache keyed by the request body (a rerun does not pay twice).
 // The API key comes from the environment variable XTAS_VLM_API_KEY, is sent as a bearer token and
 // is never printed, logged, cached or saved.
