@@ -91,7 +91,7 @@ struct Chart {
     std::vector<Series> series;
 };
 
-QRectF plotArea(const QSize &size) { return QRectF(70, 40, size.width() - 90, size.height() - 110); }
+QRectF plotArea(const QSize &size) { return QRectF(70, 40, size.width() - 90, size.height() - 124); }
 
 QPointF toPixel(const QRectF &area, double x, double y, double xMin, double xMax, double yMin, double yMax)
 {
@@ -156,15 +156,19 @@ void paintChart(QPainter &p, const QSize &size, const Chart &chart)
     p.rotate(-90);
     p.drawText(QRectF(-area.height() / 2, -8, area.height(), 16), Qt::AlignCenter, chart.yLabel);
     p.restore();
-    // Legend below the axis label.
-    double x = area.left();
+    // Legend below the axis label, wrapped onto a second row when it does not fit.
+    double x = area.left(), y = size.height() - 28;
     for (const Series &s : chart.series) {
-        const double y = size.height() - 22;
+        const double width = 40 + QFontMetricsF(p.font()).horizontalAdvance(s.name);
+        if (x > area.left() && x + width > size.width() - 8) {
+            x = area.left();
+            y += 18;
+        }
         p.setPen(QPen(s.color, 2, s.dashed ? Qt::DashLine : Qt::SolidLine));
         p.drawLine(QPointF(x, y), QPointF(x + 24, y));
         p.setPen(Qt::black);
         p.drawText(QPointF(x + 30, y + 4), s.name);
-        x += 40 + QFontMetricsF(p.font()).horizontalAdvance(s.name);
+        x += width;
     }
 }
 
@@ -193,8 +197,13 @@ QString svgOf(const QSize &size, const Chart &chart)
         const QPointF a = px(xMin, xMin), b = px(xMax, xMax);
         s += QStringLiteral("<line x1=\"%1\" y1=\"%2\" x2=\"%3\" y2=\"%4\" stroke=\"gray\" stroke-dasharray=\"5,4\"/>\n").arg(a.x()).arg(a.y()).arg(b.x()).arg(b.y());
     }
-    double lx = area.left();
+    double lx = area.left(), ly = size.height() - 28;
     for (const Series &series : chart.series) {
+        const double width = 40 + 7 * series.name.size();
+        if (lx > area.left() && lx + width > size.width() - 8) {
+            lx = area.left();
+            ly += 18;
+        }
         QString points;
         for (const QPointF &pt : series.points) {
             const QPointF q = px(pt.x(), pt.y());
@@ -202,10 +211,10 @@ QString svgOf(const QSize &size, const Chart &chart)
         }
         s += QStringLiteral("<polyline points=\"%1\" fill=\"none\" stroke=\"%2\" stroke-width=\"2\"%3/>\n")
                  .arg(points.trimmed(), series.color.name(), series.dashed ? QStringLiteral(" stroke-dasharray=\"6,4\"") : QString());
-        const double y = size.height() - 22;
+        const double y = ly;
         s += QStringLiteral("<line x1=\"%1\" y1=\"%2\" x2=\"%3\" y2=\"%2\" stroke=\"%4\" stroke-width=\"2\"/><text x=\"%5\" y=\"%6\">%7</text>\n")
                  .arg(lx).arg(y).arg(lx + 24).arg(series.color.name()).arg(lx + 30).arg(y + 4).arg(series.name.toHtmlEscaped());
-        lx += 40 + 7 * series.name.size();
+        lx += width;
     }
     s += QStringLiteral("<text x=\"%1\" y=\"%2\" text-anchor=\"middle\">target coverage 1 - alpha</text>\n").arg(area.center().x()).arg(area.bottom() + 34);
     s += QStringLiteral("<text transform=\"translate(16,%1) rotate(-90)\" text-anchor=\"middle\">%2</text>\n</svg>\n").arg(area.center().y()).arg(chart.yLabel.toHtmlEscaped());
