@@ -38,6 +38,14 @@ std::optional<int> parseArguments(QCommandLineParser &parser, const QStringList 
     return std::nullopt;
 }
 
+std::optional<int> requireOptions(const QCommandLineParser &parser, const QString &command, const QStringList &names)
+{
+    for (const QString &n : names)
+        if (!parser.isSet(n))
+            return usageError(parser, command, QStringLiteral("--%1 is required").arg(n));
+    return std::nullopt;
+}
+
 int usageError(const QCommandLineParser &, const QString &command, const QString &message)
 {
     err() << "xtas " << command << ": " << message << "\n"

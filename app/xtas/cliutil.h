@@ -17,6 +17,9 @@ QTextStream &err();
 // (0 after --help, 2 after a usage error), nothing when it should go on.
 std::optional<int> parseArguments(QCommandLineParser &parser, const QStringList &args, const QString &command);
 
+// Usage error (2) naming the first of `names` that was not given, or nothing when all were.
+std::optional<int> requireOptions(const QCommandLineParser &parser, const QString &command, const QStringList &names);
+
 // Prints "xtas CMD: message" and the usage hint; returns 2.
 int usageError(const QCommandLineParser &parser, const QString &command, const QString &message);
 

@@ -65,9 +65,8 @@ int runConformal(const QStringList &args)
     parser.addOptions(options);
     if (auto code = parseArguments(parser, args, QStringLiteral("conformal")))
         return *code;
-    for (const char *required : {"cal", "test", "gt", "mapping"})
-        if (!parser.isSet(QLatin1String(required)))
-            return usageError(parser, QStringLiteral("conformal"), QStringLiteral("--%1 is required").arg(QLatin1String(required)));
+    if (auto code = requireOptions(parser, QStringLiteral("conformal"), {QStringLiteral("cal"), QStringLiteral("test"), QStringLiteral("gt"), QStringLiteral("mapping")}))
+        return *code;
     if (parser.isSet(QStringLiteral("val")) == parser.isSet(QStringLiteral("temperature")))
         return usageError(parser, QStringLiteral("conformal"), QStringLiteral("give exactly one of --val DIR and --temperature T"));
     if (parser.isSet(QStringLiteral("alpha")) == parser.isSet(QStringLiteral("levels")))

@@ -91,9 +91,8 @@ int runConformalStudy(const QStringList &args)
     parser.addOption({QStringLiteral("out"), QStringLiteral("Output folder."), QStringLiteral("DIR")});
     if (auto code = parseArguments(parser, args, QStringLiteral("experiment conformal")))
         return *code;
-    for (const char *required : {"data", "transfer", "out"})
-        if (!parser.isSet(QLatin1String(required)))
-            return usageError(parser, QStringLiteral("experiment conformal"), QStringLiteral("--%1 is required").arg(QLatin1String(required)));
+    if (auto code = requireOptions(parser, QStringLiteral("experiment conformal"), {QStringLiteral("data"), QStringLiteral("transfer"), QStringLiteral("out")}))
+        return *code;
     ConformalExperimentOptions o;
     o.dataset = parser.value(QStringLiteral("data"));
     o.transferDir = parser.value(QStringLiteral("transfer"));

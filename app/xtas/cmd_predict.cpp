@@ -47,14 +47,6 @@ void addModelOptions(QCommandLineParser &parser)
     parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
 }
 
-std::optional<int> requireOptions(const QCommandLineParser &parser, const QString &command, const QStringList &names)
-{
-    for (const QString &n : names)
-        if (!parser.isSet(n))
-            return usageError(parser, command, QStringLiteral("--%1 is required").arg(n));
-    return std::nullopt;
-}
-
 } // namespace
 
 int runPredict(const QStringList &args)
@@ -102,15 +94,14 @@ int runPredict(const QStringList &args)
         if (ok && thresholds) {
             const FloatMatrix probs = softmaxColumns(*logits, temperature);
             const ByteMatrix sets = predictionSets(probs, *thresholds, setsMethod == QLatin1String("global") ? ConformalMethod::Global : ConformalMethod::Classwise);
+            const std::vector<float> best = frameConfidence(probs);
             FloatMatrix confidence(1, probs.cols()), size(1, probs.cols());
             for (int t = 0; t < probs.cols(); ++t) {
-                float best = 0, members = 0;
-                for (int c = 0; c < probs.rows(); ++c) {
-                    best = std::max(best, probs.at(c, t));
+                int members = 0;
+                for (int c = 0; c < probs.rows(); ++c)
                     members += sets.at(c, t);
-                }
-                confidence.set(0, t, best);
-                size.set(0, t, members);
+                confidence.set(0, t, best[std::size_t(t)]);
+                size.set(0, t, float(members));
             }
             ok = writeNpy(outDir.filePath(name + QStringLiteral(".confidence.npy")), confidence);
             if (ok)

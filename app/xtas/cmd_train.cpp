@@ -41,9 +41,8 @@ int runTrain(const QStringList &args)
     parser.addOptions(options);
     if (auto code = parseArguments(parser, args, QStringLiteral("train")))
         return *code;
-    for (const char *required : {"data", "out"})
-        if (!parser.isSet(QLatin1String(required)))
-            return usageError(parser, QStringLiteral("train"), QStringLiteral("--%1 is required").arg(QLatin1String(required)));
+    if (auto code = requireOptions(parser, QStringLiteral("train"), {QStringLiteral("data"), QStringLiteral("out")}))
+        return *code;
 
     const QString arch = parser.value(QStringLiteral("arch")).isEmpty() ? QStringLiteral("mstcnpp") : parser.value(QStringLiteral("arch"));
     if (!ModelConfig::architectures().contains(arch))

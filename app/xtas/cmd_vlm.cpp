@@ -47,9 +47,9 @@ int runVlm(const QStringList &args)
     parser.addOptions(options);
     if (auto code = parseArguments(parser, args, QStringLiteral("vlm")))
         return *code;
-    for (const char *required : {"data", "pred", "split", "endpoint", "out"})
-        if (!parser.isSet(QLatin1String(required)))
-            return usageError(parser, QStringLiteral("vlm"), QStringLiteral("--%1 is required").arg(QLatin1String(required)));
+    if (auto code = requireOptions(parser, QStringLiteral("vlm"), {QStringLiteral("data"), QStringLiteral("pred"), QStringLiteral("split"),
+                                                                   QStringLiteral("endpoint"), QStringLiteral("out")}))
+        return *code;
     CorrectionOptions correction;
     if (parser.isSet(QStringLiteral("accept")) && !parseAcceptRule(parser.value(QStringLiteral("accept")), &correction.rule))
         return usageError(parser, QStringLiteral("vlm"), QStringLiteral("--accept: expected edit-safe, set-safe or none"));
@@ -130,12 +130,7 @@ int runVlm(const QStringList &args)
                 return 1;
             }
             const FloatMatrix probs = softmaxColumns(*logits, temperature);
-            for (int t = 0; t < probs.cols(); ++t) {
-                float best = 0;
-                for (int c = 0; c < probs.rows(); ++c)
-                    best = std::max(best, probs.at(c, t));
-                s.confidence.push_back(best);
-            }
+            s.confidence = frameConfidence(probs);
             if (thresholds)
                 s.sets = predictionSets(probs, *thresholds, ConformalMethod::Global);
         }

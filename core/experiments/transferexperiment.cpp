@@ -74,13 +74,7 @@ Expected<SegmentationScores> evaluateWithVlm(const QString &bundle, const Datase
         StreamForCorrection s;
         s.name = test->streams[i];
         s.prediction = Segmenter::argmax(test->data.logits[std::size_t(i)]);
-        const FloatMatrix probs = softmaxColumns(test->data.logits[std::size_t(i)], temperature);
-        for (int t = 0; t < probs.cols(); ++t) {
-            float best = 0;
-            for (int c = 0; c < probs.rows(); ++c)
-                best = std::max(best, probs.at(c, t));
-            s.confidence.push_back(best);
-        }
+        s.confidence = frameConfidence(softmaxColumns(test->data.logits[std::size_t(i)], temperature));
         s.truth = test->data.labels[std::size_t(i)];
         s.video = ds.absolutePath(ds.stream(ds.find(s.name)).video);
         auto corrected = correctStream(s, ds.vocabulary, backend, CorrectionOptions{});

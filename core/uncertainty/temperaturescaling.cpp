@@ -39,6 +39,17 @@ FloatMatrix softmaxColumns(const FloatMatrix &logits, double temperature)
     return p;
 }
 
+std::vector<float> frameConfidence(const FloatMatrix &probs)
+{
+    std::vector<float> out(static_cast<std::size_t>(probs.cols()), 0.0f);
+    for (int c = 0; c < probs.rows(); ++c) {
+        const float *row = probs.row(c);
+        for (int t = 0; t < probs.cols(); ++t)
+            out[std::size_t(t)] = std::max(out[std::size_t(t)], row[t]);
+    }
+    return out;
+}
+
 namespace {
 
 // Calls f(logProbability of the label, confidence, correct) for every labelled frame.

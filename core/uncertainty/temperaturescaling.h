@@ -13,6 +13,8 @@ namespace xtas {
 
 // softmax(logits / temperature) per frame of a (C, T) logit matrix.
 FloatMatrix softmaxColumns(const FloatMatrix &logits, double temperature = 1.0);
+// The confidence of every frame: its largest probability.
+std::vector<float> frameConfidence(const FloatMatrix &probs);
 
 struct LabelledLogits {
     std::vector<FloatMatrix> logits; // (C, T) per video
