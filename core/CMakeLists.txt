@@ -12,6 +12,12 @@ add_library(xtas_core STATIC
   data/datasetmanifest.h data/datasetmanifest.cpp
   data/annotationdocument.h data/annotationdocument.cpp
   data/validator.h data/validator.cpp
+  annotation/segmentedits.h annotation/segmentedits.cpp
+  annotation/segmenttrackmodel.h annotation/segmenttrackmodel.cpp
+  annotation/annotationeditor.h annotation/annotationeditor.cpp
+  annotation/recoverystore.h annotation/recoverystore.cpp
+  annotation/playbackclock.h annotation/playbackclock.cpp
+  annotation/streamoverlay.h annotation/streamoverlay.cpp
   eval/metrics.h eval/metrics.cpp
   eval/folderscoring.h eval/folderscoring.cpp
   eval/seedstats.h

@@ -1,0 +1,114 @@
+#include "annotation/annotationeditor.h"
+
+#include <QUndoCommand>
+
+namespace xtas {
+
+namespace {
+
+class DocumentCommand : public QUndoCommand {
+public:
+    DocumentCommand(AnnotationEditor *editor, AnnotationDocument before, AnnotationDocument after, const QString &text)
+        : QUndoCommand(text), m_editor(editor), m_before(std::move(before)), m_after(std::move(after))
+    {
+    }
+    void redo() override { m_editor->applyDocument(m_after); }
+    void undo() override { m_editor->applyDocument(m_before); }
+
+private:
+    AnnotationEditor *m_editor;
+    AnnotationDocument m_before;
+    AnnotationDocument m_after;
+};
+
+} // namespace
+
+AnnotationEditor::AnnotationEditor(const Vocabulary &vocabulary, const AnnotationDocument &doc, QString savePath, QObject *parent)
+    : QObject(parent), m_model(new SegmentTrackModel(vocabulary, this)), m_undo(new QUndoStack(this)), m_savePath(std::move(savePath))
+{
+    m_model->setDocument(doc);
+    connect(m_undo, &QUndoStack::cleanChanged, this, [this](bool clean) { Q_EMIT modifiedChanged(!clean); });
+}
+
+EditStamp AnnotationEditor::stamp() const
+{
+    return {Provenance::Human, m_author, QDateTime::currentDateTimeUtc()};
+}
+
+void AnnotationEditor::applyDocument(const AnnotationDocument &doc)
+{
+    m_model->setDocument(doc);
+    Q_EMIT documentChanged();
+}
+
+Expected<void> AnnotationEditor::push(Expected<AnnotationDocument> next, const QString &text)
+{
+    if (!next)
+        return makeError(next.error());
+    if (next->segments == document().segments && next->frameCount == document().frameCount)
+        return {}; // a gesture that changed nothing is not an undo step
+    m_undo->push(new DocumentCommand(this, document(), std::move(*next), text));
+    return {};
+}
+
+Expected<void> AnnotationEditor::relabel(int index, int label)
+{
+    return push(relabelSegment(document(), index, label, stamp()),
+                tr("Relabel segment %1 as %2").arg(index + 1).arg(m_model->labelText(label)));
+}
+
+Expected<void> AnnotationEditor::moveBoundary(int boundary, int frame)
+{
+    return push(xtas::moveBoundary(document(), boundary, frame, stamp()), tr("Move boundary to frame %1").arg(frame));
+}
+
+Expected<void> AnnotationEditor::split(int frame)
+{
+    return push(splitAt(document(), frame, stamp()), tr("Split at frame %1").arg(frame));
+}
+
+Expected<void> AnnotationEditor::merge(int index, bool withNext)
+{
+    return push(mergeSegment(document(), index, withNext, stamp()),
+                withNext ? tr("Merge segment %1 with the next").arg(index + 1) : tr("Merge segment %1 with the previous").arg(index + 1));
+}
+
+Expected<void> AnnotationEditor::remove(int index)
+{
+    return push(deleteSegment(document(), index, stamp()), tr("Delete segment %1").arg(index + 1));
+}
+
+Expected<void> AnnotationEditor::replace(const AnnotationDocument &doc, const QString &what)
+{
+    if (doc.stream != document().stream || doc.frameCount != document().frameCount)
+        return makeError(tr("%1 is for stream %2 with %3 frames, not %4 with %5 frames")
+                             .arg(what, doc.stream).arg(doc.frameCount).arg(document().stream).arg(document().frameCount));
+    if (const QString bad = doc.checkConsistency(); !bad.isEmpty())
+        return makeError(tr("%1: the segments do not tile the stream: %2").arg(what, bad));
+    return push(doc, what);
+}
+
+Expected<void> AnnotationEditor::save()
+{
+    if (auto ok = document().save(m_savePath, vocabulary()); !ok)
+        return ok;
+    m_undo->setClean();
+    return {};
+}
+
+Expected<void> AnnotationEditor::exportGroundTruth(const QString &path) const
+{
+    return document().exportGroundTruth(path, vocabulary());
+}
+
+Expected<void> AnnotationEditor::importGroundTruth(const QString &path)
+{
+    Expected<AnnotationDocument> doc = AnnotationDocument::importGroundTruth(path, stream(), vocabulary(), m_author);
+    if (!doc)
+        return makeError(doc.error());
+    if (doc->frameCount != document().frameCount)
+        return makeError(tr("%1: %2 frames, but stream %3 has %4").arg(path).arg(doc->frameCount).arg(stream()).arg(document().frameCount));
+    return push(std::move(*doc), tr("Import %1").arg(path));
+}
+
+} // namespace xtas

@@ -1,0 +1,62 @@
+#pragma once
+// AnnotationEditor: the editing session of one stream's ground-truth track. Owns the track model
+// and an undo stack; every edit is one QUndoCommand holding the document before and after, so
+// undo/redo restore it exactly and the tiling invariant holds after every step. Saving writes the
+// annotation document atomically and marks the stack clean.
+
+#include "annotation/segmentedits.h"
+#include "annotation/segmenttrackmodel.h"
+
+#include <QObject>
+#include <QUndoStack>
+
+namespace xtas {
+
+class AnnotationEditor : public QObject {
+    Q_OBJECT
+public:
+    // `savePath`: the annotation document file (annotations/<stream>.json).
+    AnnotationEditor(const Vocabulary &vocabulary, const AnnotationDocument &doc, QString savePath, QObject *parent = nullptr);
+
+    const AnnotationDocument &document() const { return m_model->document(); }
+    SegmentTrackModel *model() const { return m_model; }
+    QUndoStack *undoStack() const { return m_undo; }
+    const Vocabulary &vocabulary() const { return m_model->vocabulary(); }
+    QString stream() const { return document().stream; }
+    QString savePath() const { return m_savePath; }
+    bool isModified() const { return !m_undo->isClean(); }
+
+    void setAuthor(const QString &author) { m_author = author; }
+    QString author() const { return m_author; }
+
+    // Each is one undo step; on error nothing changes and the error says why.
+    Expected<void> relabel(int index, int label);
+    Expected<void> moveBoundary(int boundary, int frame);
+    Expected<void> split(int frame);
+    Expected<void> merge(int index, bool withNext);
+    Expected<void> remove(int index);
+    // Replaces the whole document (an import or a recovered autosave), as one undo step.
+    Expected<void> replace(const AnnotationDocument &doc, const QString &what);
+
+    Expected<void> save();
+    Expected<void> exportGroundTruth(const QString &path) const;
+    Expected<void> importGroundTruth(const QString &path);
+
+    // Applied by the undo commands; not for direct use.
+    void applyDocument(const AnnotationDocument &doc);
+
+Q_SIGNALS:
+    void documentChanged();
+    void modifiedChanged(bool modified);
+
+private:
+    Expected<void> push(Expected<AnnotationDocument> next, const QString &text);
+    EditStamp stamp() const;
+
+    SegmentTrackModel *m_model;
+    QUndoStack *m_undo;
+    QString m_savePath;
+    QString m_author;
+};
+
+} // namespace xtas

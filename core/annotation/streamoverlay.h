@@ -1,0 +1,53 @@
+#pragma once
+// StreamOverlay: what a model and a VLM said about one stream, for the timeline and the
+// inspector: the predicted labels, per-frame confidence, conformal set sizes and members, the
+// segments flagged as uncertain, and VLM suggestions. Read from a prediction folder
+// (`xtas predict`: <stream>.txt, .logits.npy, .confidence.npy, .sets.npy, .setsize.npy) and an
+// `xtas vlm` suggestions.json; every part is optional except the predicted labels.
+
+#include "common/expected.h"
+#include "data/npy.h"
+#include "data/segments.h"
+#include "data/vocabulary.h"
+#include "vlm/flagging.h"
+
+#include <QHash>
+
+#include <optional>
+#include <vector>
+
+namespace xtas {
+
+struct VlmSuggestionView {
+    Segment segment;      // the flagged segment with its predicted label
+    int suggested = -1;   // the VLM's label, -1 when it gave none
+    bool accepted = false;
+    QString answer;       // raw answer (or why there is none)
+};
+
+struct StreamOverlay {
+    QString stream;
+    FrameLabels prediction;
+    std::vector<float> confidence;   // empty when unknown
+    std::vector<float> setSize;      // empty when uncalibrated
+    std::optional<ByteMatrix> sets;  // C x T membership
+    std::vector<FlaggedSegment> flags;
+    std::vector<VlmSuggestionView> suggestions;
+
+    int frameCount() const { return int(prediction.size()); }
+    // Set members of `frame`, most probable first when logits were loaded (else by class id).
+    std::vector<int> setMembers(int frame) const;
+    std::vector<float> probabilities; // C x T softmax, column-major by frame; empty when no logits
+    int classes = 0;
+    float probability(int label, int frame) const;
+};
+
+// The overlay of `stream` from `predDir`; `frames` (>= 0) is the frame count it must have.
+// Nothing is returned (an empty optional) when the folder has nothing for this stream.
+Expected<std::optional<StreamOverlay>> loadStreamOverlay(const QString &predDir, const QString &stream, const Vocabulary &vocabulary,
+                                                         int frames, const FlagOptions &flagOptions = {});
+
+// suggestions.json of `xtas vlm`: stream name -> its suggestions. Errors name the file.
+Expected<QHash<QString, std::vector<VlmSuggestionView>>> loadVlmSuggestions(const QString &path, const Vocabulary &vocabulary);
+
+} // namespace xtas
