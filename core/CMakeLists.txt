@@ -34,6 +34,7 @@ add_library(xtas_core STATIC
   vlm/vlmcorrection.h vlm/vlmcorrection.cpp
   media/videoprobe.h media/videoprobe.cpp
   media/videoframereader.h media/videoframereader.cpp
+  media/clipsampler.h media/clipsampler.cpp
   synth/synthconfig.h synth/synthconfig.cpp
   synth/taskgrammar.h synth/taskgrammar.cpp
   synth/featuregenerator.h synth/featuregenerator.cpp
@@ -61,6 +62,8 @@ add_library(xtas_ml STATIC
   ml/torchutil.h ml/torchutil.cpp
   ml/modelprobe.h ml/modelprobe.cpp
   ml/splitinference.h ml/splitinference.cpp
+  ml/featureextractor.h ml/featureextractor.cpp
+  ml/backboneprobe.h ml/backboneprobe.cpp
   experiments/transferexperiment.h experiments/transferexperiment.cpp
   experiments/conformalexperiment.h experiments/conformalexperiment.cpp
 )

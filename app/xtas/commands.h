@@ -17,5 +17,6 @@ int runExperiment(const QStringList &args);
 int runConformal(const QStringList &args);
 int runCalibrate(const QStringList &args);
 int runVlm(const QStringList &args);
+int runExtract(const QStringList &args);
 
 } // namespace xtas::cli

@@ -30,6 +30,7 @@ int main(int argc, char **argv)
         {QStringLiteral("conformal"), {xtas::cli::runConformal, QStringLiteral("calibrate and audit conformal prediction sets from prediction folders")}},
         {QStringLiteral("calibrate"), {xtas::cli::runCalibrate, QStringLiteral("fit temperature and conformal thresholds into a model bundle")}},
         {QStringLiteral("vlm"), {xtas::cli::runVlm, QStringLiteral("ask a vision-language model about uncertain segments")}},
+        {QStringLiteral("extract"), {xtas::cli::runExtract, QStringLiteral("compute per-frame features from videos with a TorchScript backbone (X3D-M)")}},
         {QStringLiteral("score"), {xtas::cli::runScore, QStringLiteral("score prediction files against ground truth (MS-TCN metrics)")}},
     };
     const QStringList args = QCoreApplication::arguments();
