@@ -131,6 +131,41 @@ ExtractOptions small(int stride = 1, int batch = 8, int every = 1)
     return o;
 }
 
+// pytorchvideo's hub transform for X3D, written out in PyTorch (the same ops: /255, normalise,
+// short_side_scale = interpolate bilinear align_corners=False, torchvision's centre crop), on a
+// raw BGR frame; writes (3, crop * crop) float32.
+const char kTorchTransform[] = R"(
+import math, sys
+import numpy as np, torch
+src, out, w, h, side, crop = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6])
+bgr = np.fromfile(src, dtype=np.uint8).reshape(h, w, 3)
+x = torch.from_numpy(bgr[:, :, ::-1].copy()).permute(2, 0, 1).float().unsqueeze(1)  # C, T=1, H, W
+x = x / 255.0
+mean = torch.tensor([0.45, 0.45, 0.45]).view(3, 1, 1, 1)
+std = torch.tensor([0.225, 0.225, 0.225]).view(3, 1, 1, 1)
+x = (x - mean) / std
+c, t, hh, ww = x.shape
+if ww < hh:
+    nh, nw = int(math.floor((float(hh) / ww) * side)), side
+else:
+    nh, nw = side, int(math.floor((float(ww) / hh) * side))
+x = torch.nn.functional.interpolate(x, size=(nh, nw), mode="bilinear", align_corners=False)
+i = int(round((nh - crop) / 2.0))
+j = int(round((nw - crop) / 2.0))
+x = x[:, 0, i:i + crop, j:j + crop]
+np.save(out, x.reshape(3, crop * crop).numpy().astype(np.float32))
+)";
+
+bool havePythonTorch()
+{
+    static const bool have = [] {
+        QProcess p;
+        p.start(QStringLiteral("/usr/bin/python3"), {QStringLiteral("-c"), QStringLiteral("import numpy, torch")});
+        return p.waitForFinished(120000) && p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0;
+    }();
+    return have;
+}
+
 } // namespace
 
 class TestFeatureExtraction : public QObject {
@@ -146,6 +181,8 @@ private Q_SLOTS:
     void colourAndNormalisation();
     void cropOffset();
     void bilinearHalfPixel();
+    void matchesPytorchvideoTransform_data();
+    void matchesPytorchvideoTransform();
     void extractMatchesReference_data();
     void extractMatchesReference();
     void everyInterpolates();
@@ -343,6 +380,55 @@ void TestFeatureExtraction::bilinearHalfPixel()
     QCOMPARE(resizeCropGeometry(128, 64, p).width, 64);
     for (std::size_t k = 0; k < 32 * 32; ++k)
         QVERIFY(std::abs(out[32 * 32 + k] * 255.0f - 75.0f) < 1e-3);
+}
+
+void TestFeatureExtraction::matchesPytorchvideoTransform_data()
+{
+    QTest::addColumn<int>("width");
+    QTest::addColumn<int>("height");
+    QTest::addColumn<int>("shortSide");
+    QTest::addColumn<int>("crop");
+    QTest::newRow("640x480, 256/224") << 640 << 480 << 256 << 224;
+    QTest::newRow("480x640, 256/224") << 480 << 640 << 256 << 224;
+    QTest::newRow("333x250, 256/256 (upscale)") << 333 << 250 << 256 << 256;
+    QTest::newRow("100x75, 36/32") << 100 << 75 << 36 << 32;
+}
+
+void TestFeatureExtraction::matchesPytorchvideoTransform()
+{
+    if (!havePythonTorch()) {
+        QTest::qSkip("/usr/bin/python3 has no numpy/torch (apt install python3-torch): PyTorch cross-check skipped", __FILE__, __LINE__);
+        return;
+    }
+    QFETCH(int, width);
+    QFETCH(int, height);
+    QFETCH(int, shortSide);
+    QFETCH(int, crop);
+    // Random texture: every interpolation weight matters.
+    cv::Mat m(height, width, CV_8UC3);
+    cv::randu(m, cv::Scalar(0, 0, 0), cv::Scalar(256, 256, 256));
+    const QString raw = path(QStringLiteral("frame_%1x%2.bgr").arg(width).arg(height));
+    const QString npy = path(QStringLiteral("frame_%1x%2.npy").arg(width).arg(height));
+    test::writeFile(raw, QByteArray(reinterpret_cast<const char *>(m.data), int(m.total() * 3)));
+    QProcess p;
+    p.setProcessChannelMode(QProcess::MergedChannels);
+    p.start(QStringLiteral("/usr/bin/python3"), {QStringLiteral("-c"), QString::fromLatin1(kTorchTransform), raw, npy, QString::number(width),
+                                                 QString::number(height), QString::number(shortSide), QString::number(crop)});
+    QVERIFY(p.waitForFinished(120000));
+    QVERIFY2(p.exitCode() == 0, p.readAll().constData());
+    auto want = readNpyMatrix(npy);
+    QVERIFY2(want.ok(), qPrintable(want.error()));
+    FramePreprocess pre;
+    pre.shortSide = shortSide;
+    pre.crop = crop;
+    std::vector<float> got(pre.floatsPerFrame());
+    preprocessBgrFrame(m.data, m.cols, m.rows, m.step, pre, got.data());
+    QCOMPARE(want->rows() * want->cols(), int(got.size()));
+    double worst = 0;
+    for (std::size_t k = 0; k < got.size(); ++k)
+        worst = std::max(worst, double(std::abs(got[k] - want->data()[k])));
+    qInfo("max abs difference to PyTorch: %.2e", worst);
+    QVERIFY2(worst < 5e-4, qPrintable(QStringLiteral("max abs difference %1").arg(worst))); // a pixel of shift gives ~1
 }
 
 void TestFeatureExtraction::extractMatchesReference_data()
