@@ -18,6 +18,7 @@ add_library(xtas_core STATIC
   annotation/recoverystore.h annotation/recoverystore.cpp
   annotation/playbackclock.h annotation/playbackclock.cpp
   annotation/streamoverlay.h annotation/streamoverlay.cpp
+  annotation/annotationworkspace.h annotation/annotationworkspace.cpp
   eval/metrics.h eval/metrics.cpp
   eval/folderscoring.h eval/folderscoring.cpp
   eval/seedstats.h

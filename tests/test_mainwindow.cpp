@@ -2,6 +2,7 @@
 #include "datasettreemodel.h"
 #include "mainwindow.h"
 #include "synth/synthesizer.h"
+#include "videopanel.h"
 #include "testutil.h"
 
 #include <QAbstractItemModelTester>
@@ -22,6 +23,7 @@ private:
 private Q_SLOTS:
     void initTestCase()
     {
+        QStandardPaths::setTestModeEnabled(true); // no recovery files in the real user folder
         SynthConfig c;
         c.handTrain = 2;
         c.handVal = 1;
@@ -86,22 +88,18 @@ private Q_SLOTS:
     void opensTheBundledSample()
     {
         const QString sample = QStringLiteral(XTAS_SOURCE_DIR "/samples/toycar");
-        MainWindow window(sample);
+        QTemporaryDir recovery;
+        MainWindow window(sample, nullptr, RecoveryStore(recovery.path()));
         QString error;
         QVERIFY2(window.openDataset(sample, &error, true), qPrintable(error));
         QVERIFY(window.dataset().streamCount() > 0);
         QVERIFY(window.browser()->model()->rowCount() == 2);
-        // Selecting a robot view draws a still of both wrist views from the real videos.
+        // Selecting a robot view draws both wrist views from the real videos.
         QVERIFY(window.selectStream(QStringLiteral("robot_001_right")));
-        QLabel *preview = nullptr;
-        for (QLabel *l : window.findChildren<QLabel *>())
-            if (l->accessibleName() == QLatin1String("Synchronised views"))
-                preview = l;
-        QVERIFY(preview);
-        const QImage strip = preview->pixmap().toImage();
-        QVERIFY(strip.width() > 2 * 300);
-        // Sample the centres of the two tiles: real frames are neither blank nor equal.
-        const QImage left = strip.copy(8, 4, 300, 225), right = strip.copy(316, 4, 300, 225);
+        window.seek(300);
+        VideoPanel *panel = window.videoPanel();
+        QCOMPARE(panel->viewCount(), 2);
+        const QImage left = panel->view(0)->image(), right = panel->view(1)->image();
         const auto distinctColours = [](const QImage &img) {
             QSet<QRgb> seen;
             for (int y = 0; y < img.height(); y += 5)

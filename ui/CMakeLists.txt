@@ -1,6 +1,11 @@
 # xtas_ui: Qt Widgets on top of xtas_core. No ML or file-format work here.
 add_library(xtas_ui STATIC
-  mainwindow.h mainwindow.cpp
+  mainwindow.h mainwindow.cpp mainwindow_editing.cpp
+  timelinewidget.h timelinewidget.cpp
+  videopanel.h videopanel.cpp
+  labelpalette.h labelpalette.cpp
+  inspectorpanel.h inspectorpanel.cpp
+  playbackcontroller.h playbackcontroller.cpp
   datasettreemodel.h datasettreemodel.cpp
   ${CMAKE_SOURCE_DIR}/resources/resources.qrc
 )

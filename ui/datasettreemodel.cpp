@@ -62,4 +62,21 @@ void DatasetTreeModel::setDataset(const Dataset &dataset)
     }
 }
 
+bool DatasetTreeModel::setStreamStatus(const QString &name, const QString &status, bool modified)
+{
+    const QModelIndexList hits = match(index(0, 0), StreamNameRole, name, 1, Qt::MatchExactly | Qt::MatchRecursive);
+    if (hits.isEmpty())
+        return false;
+    QStandardItem *cell = itemFromIndex(hits.front().siblingAtColumn(StatusColumn));
+    cell->setText(modified ? tr("%1, modified").arg(status) : status);
+    QFont font = cell->font();
+    font.setBold(modified);
+    cell->setFont(font);
+    QStandardItem *nameItem = itemFromIndex(hits.front());
+    font = nameItem->font();
+    font.setBold(modified);
+    nameItem->setFont(font);
+    return true;
+}
+
 } // namespace xtas

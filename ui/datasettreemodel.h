@@ -16,6 +16,9 @@ public:
 
     explicit DatasetTreeModel(QObject *parent = nullptr);
     void setDataset(const Dataset &dataset);
+    // Rewrites the status cell of stream `name` (after a save, or "modified" while unsaved);
+    // false when there is no such stream.
+    bool setStreamStatus(const QString &name, const QString &status, bool modified);
 
     static QString statusText(AnnotationStatus status);
 };

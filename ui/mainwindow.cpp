@@ -1,31 +1,45 @@
 #include "mainwindow.h"
 
+#include "annotation/playbackclock.h"
 #include "datasettreemodel.h"
-
-#include "media/videoframereader.h"
+#include "inspectorpanel.h"
+#include "playbackcontroller.h"
+#include "timelinewidget.h"
+#include "videopanel.h"
 
 #include <QAction>
 #include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
 #include <QDir>
-#include <QFileDialog>
+#include <QDockWidget>
+#include <QFileInfo>
 #include <QHeaderView>
 #include <QLabel>
-#include <QMenuBar>
-#include <QMessageBox>
-#include <QPainter>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTextBrowser>
+#include <QTimer>
+#include <QToolBar>
+#include <QToolButton>
 #include <QTreeView>
+#include <QUndoGroup>
+#include <QHBoxLayout>
 #include <QVBoxLayout>
 
 namespace xtas {
 
-MainWindow::MainWindow(QString sampleFolder, QWidget *parent)
-    : QMainWindow(parent), m_sampleFolder(std::move(sampleFolder)), m_model(new DatasetTreeModel(this))
+MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore recovery)
+    : QMainWindow(parent), m_sampleFolder(std::move(sampleFolder)), m_workspace(new AnnotationWorkspace(std::move(recovery), this)),
+      m_undoGroup(new QUndoGroup(this)), m_model(new DatasetTreeModel(this))
 {
     setWindowTitle(tr("XTAS Workbench"));
     setWindowIcon(QIcon(QStringLiteral(":/xtas/icons/xtas.png")));
+    m_prompt = [this](const QString &title, const QString &text, QMessageBox::StandardButtons buttons) {
+        return QMessageBox::question(this, title, text, buttons);
+    };
+
+    // Left: the dataset browser above the selected stream's details.
     m_tree = new QTreeView;
     m_tree->setModel(m_model);
     m_tree->setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -35,53 +49,116 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent)
     m_tree->setAccessibleName(tr("Dataset browser"));
     m_details = new QTextBrowser;
     m_details->setAccessibleName(tr("Stream details"));
-    m_preview = new QLabel;
-    m_preview->setAlignment(Qt::AlignCenter);
-    m_preview->setMinimumHeight(260);
-    m_preview->setAccessibleName(tr("Synchronised views"));
-    auto *right = new QWidget;
-    auto *rightLayout = new QVBoxLayout(right);
-    rightLayout->setContentsMargins(0, 0, 0, 0);
-    rightLayout->addWidget(m_preview);
-    rightLayout->addWidget(m_details, 1);
-    auto *splitter = new QSplitter;
-    splitter->addWidget(m_tree);
-    splitter->addWidget(right);
-    splitter->setStretchFactor(0, 0);
-    splitter->setStretchFactor(1, 1);
-    splitter->setSizes({480, 720});
-    setCentralWidget(splitter);
+    auto *left = new QSplitter(Qt::Vertical);
+    left->addWidget(m_tree);
+    left->addWidget(m_details);
+    left->setStretchFactor(0, 3);
+    left->setStretchFactor(1, 1);
+
+    // Centre: the views, the transport bar and the timeline; the player's shortcuts live here.
+    m_player = new QWidget;
+    m_video = new VideoPanel;
+    m_video->setFocusPolicy(Qt::ClickFocus);
+    m_timeline = new TimelineWidget;
+    m_playback = new PlaybackController(this);
+    m_position = new QLabel;
+    m_position->setAccessibleName(tr("Position"));
+    m_position->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    m_speed = new QComboBox;
+    for (int q : PlaybackClock::kSpeedQuarters)
+        m_speed->addItem(QStringLiteral("%1x").arg(q / 4.0), q);
+    m_speed->setCurrentIndex(2);
+    m_speed->setToolTip(tr("Playback speed ([ slower, ] faster)"));
+    m_speed->setFocusPolicy(Qt::NoFocus);
+    auto *transport = new QToolBar;
+    transport->setObjectName(QStringLiteral("transport"));
+    transport->setIconSize(QSize(16, 16));
+    transport->setToolButtonStyle(Qt::ToolButtonTextOnly);
+    auto *playerLayout = new QVBoxLayout(m_player);
+    playerLayout->setContentsMargins(4, 4, 4, 0);
+    playerLayout->addWidget(m_video, 1);
+    auto *transportRow = new QHBoxLayout;
+    transportRow->addWidget(transport);
+    transportRow->addStretch(1);
+    transportRow->addWidget(m_position);
+    playerLayout->addLayout(transportRow);
+    // The timeline is as tall as its tracks; the views take the rest.
+    m_timeline->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
+    auto *centre = new QWidget;
+    auto *centreLayout = new QVBoxLayout(centre);
+    centreLayout->setContentsMargins(0, 0, 0, 4);
+    centreLayout->addWidget(m_player, 1);
+    centreLayout->addWidget(m_timeline);
+    m_inspector = new InspectorPanel;
+
+    auto *main = new QSplitter;
+    main->addWidget(left);
+    main->addWidget(centre);
+    main->addWidget(m_inspector);
+    main->setStretchFactor(0, 0);
+    main->setStretchFactor(1, 1);
+    main->setStretchFactor(2, 0);
+    main->setSizes({360, 900, 340});
+    setCentralWidget(main);
     m_status = new QLabel;
     statusBar()->addWidget(m_status, 1);
+
+    m_autosave = new QTimer(this);
+    m_autosave->setInterval(60 * 1000);
+    connect(m_autosave, &QTimer::timeout, this, &MainWindow::autosaveNow);
+    m_autosave->start();
+    m_digitTimer = new QTimer(this);
+    m_digitTimer->setSingleShot(true);
+    m_digitTimer->setInterval(700);
+    connect(m_digitTimer, &QTimer::timeout, this, &MainWindow::applyPendingDigits);
+
     createActions();
+    for (QAction *a : {action(QStringLiteral("play")), action(QStringLiteral("previousSegment")), action(QStringLiteral("previousFrame")),
+                       action(QStringLiteral("nextFrame")), action(QStringLiteral("nextSegment")), action(QStringLiteral("loop"))})
+        transport->addAction(a);
+    transport->addWidget(m_speed);
+
     connect(m_tree->selectionModel(), &QItemSelectionModel::currentChanged, this, &MainWindow::showSelection);
-    resize(1200, 760);
-}
-
-void MainWindow::createActions()
-{
-    QMenu *file = menuBar()->addMenu(tr("&File"));
-    QAction *open = file->addAction(tr("&Open Dataset..."), this, &MainWindow::openDialog);
-    open->setShortcut(QKeySequence::Open);
-    QAction *sample = file->addAction(tr("Open &Sample"), this, [this] { openDataset(m_sampleFolder); });
-    sample->setEnabled(!m_sampleFolder.isEmpty());
-    file->addSeparator();
-    QAction *quit = file->addAction(tr("&Quit"), qApp, &QApplication::closeAllWindows);
-    quit->setShortcut(QKeySequence::Quit);
-    QMenu *help = menuBar()->addMenu(tr("&Help"));
-    help->addAction(tr("&About XTAS Workbench"), this, [this] {
-        QMessageBox::about(this, tr("About XTAS Workbench"),
-                           tr("XTAS Workbench %1\nUncertainty-aware action segmentation of assembly demonstrations.")
-                               .arg(QApplication::applicationVersion()));
+    connect(m_tree, &QTreeView::activated, this, [this] { m_timeline->setFocus(); }); // Enter: start annotating
+    connect(m_timeline, &TimelineWidget::seekRequested, this, &MainWindow::seek);
+    connect(m_timeline, &TimelineWidget::boundaryMoved, this, [this](int boundary, int frame) {
+        if (AnnotationEditor *e = currentEditor())
+            reportEdit(e->moveBoundary(boundary, frame));
     });
+    connect(m_inspector, &InspectorPanel::rowActivated, this, [this](int row) {
+        if (AnnotationEditor *e = currentEditor(); e && row >= 0 && row < int(e->document().segments.size()))
+            seek(e->document().segments[std::size_t(row)].start + streamOffset());
+    });
+    connect(m_playback, &PlaybackController::frameDue, this, [this](int frame) {
+        m_playhead = frame;
+        updatePosition();
+    });
+    connect(m_playback, &PlaybackController::playingChanged, this, [this](bool playing) {
+        action(QStringLiteral("play"))->setText(playing ? tr("Pause") : tr("Play"));
+    });
+    connect(m_speed, &QComboBox::activated, this, [this](int index) { setSpeed(m_speed->itemData(index).toInt()); });
+    connect(m_workspace, &AnnotationWorkspace::modifiedChanged, this, [this](const QString &stream, bool) {
+        refreshStatus(stream);
+        setWindowModified(m_workspace->hasUnsavedChanges());
+    });
+    connect(m_workspace, &AnnotationWorkspace::documentChanged, this, [this](const QString &stream) {
+        if (stream == m_stream)
+            updatePosition();
+    });
+    resize(1600, 900);
+    updateActions();
 }
 
-void MainWindow::openDialog()
+MainWindow::~MainWindow() = default;
+
+AnnotationEditor *MainWindow::currentEditor() const { return m_workspace->openEditor(m_stream); }
+
+void MainWindow::setAutosaveInterval(int ms)
 {
-    const QString folder = QFileDialog::getExistingDirectory(this, tr("Open Dataset Folder"), m_dataset.root);
-    if (!folder.isEmpty())
-        openDataset(folder);
+    m_autosave->setInterval(std::max(1000, ms));
 }
+
+int MainWindow::autosaveInterval() const { return m_autosave->interval(); }
 
 bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
 {
@@ -93,15 +170,85 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
             QMessageBox::warning(this, tr("Cannot open the dataset"), ds.error());
         return false;
     }
+    if (!askToKeepChanges(tr("Open another dataset")))
+        return false;
+    m_playback->stop();
     m_dataset = std::move(*ds);
+    m_workspace->setDataset(m_dataset);
+    m_overlays.clear();
+    m_suggestions.clear();
+    m_demo = -1;
+    m_stream.clear();
+    m_video->clear();
+    m_timeline->setGroundTruth(nullptr, 0, QString());
+    m_timeline->setTracks({});
+    m_timeline->setLength(0);
+    m_inspector->setModel(nullptr);
+    m_inspector->setSummary(QString());
     m_model->setDataset(m_dataset);
     m_tree->expandToDepth(1);
     m_tree->resizeColumnToContents(DatasetTreeModel::FramesColumn);
-    setWindowTitle(tr("%1 - XTAS Workbench").arg(QDir::toNativeSeparators(m_dataset.root)));
+    setWindowTitle(tr("%1[*] - XTAS Workbench").arg(QDir::toNativeSeparators(m_dataset.root)));
     m_status->setText(tr("%1 demonstrations, %2 streams, %3 classes")
                           .arg(m_dataset.demonstrations.size()).arg(m_dataset.streamCount()).arg(m_dataset.vocabulary.size()));
     m_details->clear();
-    m_preview->clear();
+    m_timeline->setVocabulary(m_dataset.vocabulary);
+    m_timeline->setMessage(tr("Select a stream in the dataset browser."));
+    const QString predictions = QDir(m_dataset.root).filePath(QStringLiteral("predictions"));
+    if (QFileInfo(predictions).isDir())
+        loadPredictions(predictions, nullptr, true);
+    updateActions();
+    return true;
+}
+
+bool MainWindow::loadPredictions(const QString &folder, QString *error, bool quiet)
+{
+    QStringList problems;
+    int loaded = 0;
+    for (const StreamRef ref : m_dataset.allStreams()) {
+        const StreamInfo &s = m_dataset.stream(ref);
+        int frames = s.frames;
+        if (frames < 0)
+            if (AnnotationEditor *e = m_workspace->openEditor(s.name))
+                frames = e->document().frameCount;
+        auto overlay = loadStreamOverlay(folder, s.name, m_dataset.vocabulary, frames);
+        if (!overlay)
+            problems << overlay.error();
+        else if (overlay->has_value()) {
+            (**overlay).suggestions = m_suggestions.value(s.name);
+            m_overlays.insert(s.name, std::move(**overlay));
+            ++loaded;
+        }
+    }
+    if (loaded == 0 && problems.isEmpty())
+        problems << tr("%1: no predictions for any stream of this dataset (expected <stream>.txt or <stream>.logits.npy)").arg(folder);
+    rebuildTracks();
+    updatePosition();
+    m_status->setText(tr("Predictions for %1 streams loaded from %2").arg(loaded).arg(QDir::toNativeSeparators(folder)));
+    if (!problems.isEmpty()) {
+        if (error)
+            *error = problems.join(QLatin1Char('\n'));
+        if (!quiet)
+            QMessageBox::warning(this, tr("Some predictions were not loaded"), problems.mid(0, 8).join(QLatin1Char('\n')));
+    }
+    return problems.isEmpty();
+}
+
+bool MainWindow::loadSuggestions(const QString &file, QString *error, bool quiet)
+{
+    auto loaded = loadVlmSuggestions(file, m_dataset.vocabulary);
+    if (!loaded) {
+        if (error)
+            *error = loaded.error();
+        if (!quiet)
+            QMessageBox::warning(this, tr("Cannot load the VLM suggestions"), loaded.error());
+        return false;
+    }
+    m_suggestions = std::move(*loaded);
+    for (auto it = m_overlays.begin(); it != m_overlays.end(); ++it)
+        it->suggestions = m_suggestions.value(it.key());
+    rebuildTracks();
+    updatePosition();
     return true;
 }
 
@@ -120,7 +267,7 @@ void MainWindow::showSelection()
 {
     const QModelIndex current = m_tree->currentIndex().siblingAtColumn(0);
     QString name = current.data(DatasetTreeModel::StreamNameRole).toString();
-    if (name.isEmpty()) { // a demonstration row: show its first view
+    if (name.isEmpty()) { // a demonstration row: its first view
         for (const Demonstration &d : m_dataset.demonstrations)
             if (d.id == current.data(DatasetTreeModel::DemonstrationRole).toString())
                 name = d.streams.front().name;
@@ -128,9 +275,14 @@ void MainWindow::showSelection()
     const StreamRef ref = m_dataset.find(name);
     if (!ref.isValid()) {
         m_details->clear();
-        m_preview->clear();
         return;
     }
+    showDetails(ref);
+    activateStream(name);
+}
+
+void MainWindow::showDetails(StreamRef ref)
+{
     const Demonstration &demo = m_dataset.demonstration(ref);
     const StreamInfo &s = m_dataset.stream(ref);
     const auto file = [](const QString &rel) { return rel.isEmpty() ? tr("(none)") : rel.toHtmlEscaped(); };
@@ -150,44 +302,238 @@ void MainWindow::showSelection()
     row(tr("Annotation"), DatasetTreeModel::statusText(m_dataset.annotationStatus(ref)));
     html += QStringLiteral("</table>");
     m_details->setHtml(html);
-    showPreview(demo, s.name);
 }
 
-void MainWindow::showPreview(const Demonstration &demo, const QString &current)
+int MainWindow::streamOffset() const
 {
-    // The middle of the demonstration timeline, shown in every view at its own frame
-    // (stream frame = demonstration frame - the stream's offset).
-    int timeline = 0;
-    for (const StreamInfo &s : demo.streams)
-        timeline = std::max(timeline, s.frameOffset + std::max(s.frames, 0));
-    const int middle = timeline / 2;
-    const int tile = 300;
-    QPixmap strip(int(demo.streams.size()) * (tile + 8) + 8, tile * 3 / 4 + 30);
-    strip.fill(palette().color(QPalette::Window));
-    QPainter p(&strip);
-    for (int i = 0; i < int(demo.streams.size()); ++i) {
-        const StreamInfo &s = demo.streams[std::size_t(i)];
-        const QRect box(8 + i * (tile + 8), 4, tile, tile * 3 / 4);
-        const int frame = middle - s.frameOffset;
-        QString caption = s.view.isEmpty() ? s.name : s.view;
-        VideoFrameReader reader;
-        if (s.video.isEmpty()) {
-            caption += tr(": no video");
-        } else if (auto opened = reader.open(m_dataset.absolutePath(s.video)); !opened) {
-            caption += tr(": video cannot be opened");
-        } else if (auto image = reader.frame(frame); !image) {
-            caption += tr(": frame %1 cannot be read").arg(frame);
-        } else {
-            p.drawImage(box, image->scaled(box.size(), Qt::KeepAspectRatio, Qt::SmoothTransformation));
-            caption += tr(" - frame %1").arg(frame);
-        }
-        p.setPen(s.name == current ? palette().color(QPalette::Highlight) : palette().color(QPalette::Mid));
-        p.drawRect(box.adjusted(0, 0, -1, -1));
-        p.setPen(palette().color(QPalette::WindowText));
-        p.drawText(QRect(box.left(), box.bottom() + 4, tile, 20), Qt::AlignHCenter, caption);
+    const StreamRef ref = m_dataset.find(m_stream);
+    return ref.isValid() ? m_dataset.stream(ref).frameOffset : 0;
+}
+
+void MainWindow::activateStream(const QString &name)
+{
+    const StreamRef ref = m_dataset.find(name);
+    if (!ref.isValid() || name == m_stream)
+        return;
+    m_playback->stop();
+    const bool sameDemo = ref.demo == m_demo;
+    m_stream = name;
+    if (!sameDemo) {
+        m_demo = ref.demo;
+        m_video->setDemonstration(m_dataset, m_dataset.demonstration(ref), name);
+        m_playhead = 0;
+    } else {
+        for (int i = 0; i < m_video->viewCount(); ++i)
+            m_video->view(i)->setActive(m_dataset.demonstration(ref).streams[std::size_t(i)].name == name);
     }
-    p.end();
-    m_preview->setPixmap(strip);
+    const StreamInfo &s = m_dataset.stream(ref);
+    const bool wasOpen = m_workspace->openEditor(name) != nullptr;
+    Expected<AnnotationEditor *> editor = m_workspace->editor(name);
+    int length = m_video->length();
+    if (editor) {
+        m_undoGroup->addStack((*editor)->undoStack());
+        m_undoGroup->setActiveStack((*editor)->undoStack());
+        m_timeline->setGroundTruth((*editor)->model(), s.frameOffset, s.view.isEmpty() ? tr("Ground truth") : tr("Ground truth (%1)").arg(s.view));
+        m_inspector->setModel((*editor)->model());
+        length = std::max(length, s.frameOffset + (*editor)->document().frameCount);
+    } else {
+        m_undoGroup->setActiveStack(nullptr);
+        m_timeline->setGroundTruth(nullptr, 0, QString());
+        m_timeline->setMessage(editor.error());
+        m_inspector->setModel(nullptr);
+        m_status->setText(editor.error());
+    }
+    for (const StreamInfo &view : m_dataset.demonstration(ref).streams)
+        length = std::max(length, view.frameOffset + std::max(0, view.frames));
+    m_playback->setFps(s.fps);
+    m_playback->setLength(length);
+    m_timeline->setFps(s.fps);
+    if (m_timeline->length() != length || !sameDemo)
+        m_timeline->setLength(length);
+    rebuildTracks();
+    updatePosition();
+    updateActions();
+    if (editor && !wasOpen)
+        offerRecovery(*editor);
+}
+
+void MainWindow::rebuildTracks()
+{
+    std::vector<TimelineTrack> tracks;
+    if (m_demo < 0) {
+        m_timeline->setTracks(tracks);
+        return;
+    }
+    const Demonstration &demo = m_dataset.demonstrations[std::size_t(m_demo)];
+    const Vocabulary &vocab = m_dataset.vocabulary;
+    const auto viewName = [](const StreamInfo &s) { return s.view.isEmpty() ? s.name : s.view; };
+    // A prediction track per view; the uncertainty tracks of the selected stream.
+    for (const StreamInfo &s : demo.streams) {
+        const auto it = m_overlays.constFind(s.name);
+        if (it == m_overlays.constEnd())
+            continue;
+        TimelineTrack t;
+        t.name = tr("Prediction (%1)").arg(viewName(s));
+        t.offset = s.frameOffset;
+        t.segments = segmentsFromLabels(it->prediction);
+        tracks.push_back(std::move(t));
+    }
+    const auto it = m_overlays.constFind(m_stream);
+    if (it != m_overlays.constEnd()) {
+        const StreamOverlay *overlay = &*it;
+        const int offset = streamOffset();
+        if (!overlay->confidence.empty()) {
+            TimelineTrack t;
+            t.name = tr("Confidence");
+            t.kind = TimelineTrack::Kind::Curve;
+            t.offset = offset;
+            t.values = overlay->confidence;
+            tracks.push_back(std::move(t));
+        }
+        if (!overlay->setSize.empty()) {
+            TimelineTrack t;
+            t.name = tr("Set size");
+            t.kind = TimelineTrack::Kind::Heat;
+            t.offset = offset;
+            t.values = overlay->setSize;
+            t.maxValue = std::max(2.0f, *std::max_element(overlay->setSize.begin(), overlay->setSize.end()));
+            // Looked up at hover time: the overlay table may have changed since.
+            t.tooltip = [this, stream = m_stream](int frame) {
+                const auto found = m_overlays.constFind(stream);
+                if (found == m_overlays.constEnd() || frame >= int(found->setSize.size()))
+                    return QString();
+                const StreamOverlay *overlay = &*found;
+                const Vocabulary &vocab = m_dataset.vocabulary;
+                QStringList members;
+                for (int c : overlay->setMembers(frame)) {
+                    const float p = overlay->probability(c, frame);
+                    members << (p >= 0 ? QStringLiteral("%1 %2").arg(vocab.displayName(c).toHtmlEscaped()).arg(p, 0, 'f', 2)
+                                       : vocab.displayName(c).toHtmlEscaped());
+                }
+                return tr("<b>Set size %1</b> at frame %2<br>%3")
+                    .arg(overlay->setSize[std::size_t(frame)], 0, 'f', 0).arg(frame).arg(members.join(QStringLiteral("<br>")));
+            };
+            tracks.push_back(std::move(t));
+        }
+        if (!overlay->flags.empty()) {
+            TimelineTrack t;
+            t.name = tr("Flagged");
+            t.kind = TimelineTrack::Kind::Spans;
+            t.offset = offset;
+            t.length = overlay->frameCount();
+            for (const FlaggedSegment &f : overlay->flags) {
+                t.segments.push_back({f.segment.start, f.segment.end, kUnlabelled});
+                QStringList why;
+                if (f.lowConfidence)
+                    why << tr("confidence %1").arg(f.meanConfidence, 0, 'f', 2);
+                if (f.tooShort)
+                    why << tr("short");
+                t.spanTexts << why.join(QStringLiteral(", "));
+            }
+            tracks.push_back(std::move(t));
+        }
+        if (!overlay->suggestions.empty()) {
+            TimelineTrack t;
+            t.name = tr("VLM suggestions");
+            t.kind = TimelineTrack::Kind::Spans;
+            t.offset = offset;
+            t.length = overlay->frameCount();
+            for (const VlmSuggestionView &v : overlay->suggestions) {
+                t.segments.push_back({v.segment.start, v.segment.end, v.suggested});
+                t.spanTexts << (v.suggested >= 0 ? tr("%1%2").arg(vocab.displayName(v.suggested), v.accepted ? tr(" (accepted)") : QString())
+                                                 : tr("no answer: %1").arg(v.answer.left(80)));
+            }
+            tracks.push_back(std::move(t));
+        }
+    }
+    m_timeline->setTracks(std::move(tracks));
+}
+
+int MainWindow::currentSegment() const
+{
+    const AnnotationEditor *e = currentEditor();
+    return e ? segmentAt(e->document().plainSegments(), m_playhead - streamOffset()) : -1;
+}
+
+void MainWindow::seek(int demoFrame)
+{
+    const int last = std::max(0, m_timeline->length() - 1);
+    m_playhead = std::clamp(demoFrame, 0, last);
+    if (m_playback->isPlaying())
+        m_playback->play(m_playhead); // keep playing from the new place
+    updatePosition();
+}
+
+void MainWindow::updatePosition()
+{
+    m_video->showFrame(m_playhead);
+    m_timeline->setPlayhead(m_playhead);
+    const int row = currentSegment();
+    m_timeline->setSelectedSegment(row);
+    m_inspector->setCurrentRow(row);
+    const StreamRef ref = m_dataset.find(m_stream);
+    if (!ref.isValid()) {
+        m_position->clear();
+        return;
+    }
+    const Demonstration &demo = m_dataset.demonstration(ref);
+    const Rational fps = m_dataset.stream(ref).fps;
+    QStringList views;
+    for (const StreamInfo &s : demo.streams)
+        if (demo.streams.size() > 1)
+            views << QStringLiteral("%1 %2").arg(s.view.isEmpty() ? s.name : s.view).arg(m_playhead - s.frameOffset);
+    m_position->setText(tr("frame %1 / %2   %3   %4").arg(m_playhead).arg(std::max(0, m_timeline->length() - 1))
+                            .arg(formatFrameTime(m_playhead, fps), views.join(QStringLiteral("  "))));
+
+    // The inspector: the ground-truth segment, then what each view's model says at this instant.
+    QString html = tr("<b>Frame %1</b> (%2)").arg(m_playhead).arg(formatFrameTime(m_playhead, fps));
+    const Vocabulary &vocab = m_dataset.vocabulary;
+    if (const AnnotationEditor *e = currentEditor(); e && row >= 0) {
+        const AnnotatedSegment &s = e->document().segments[std::size_t(row)];
+        html += tr("<p><b>Ground truth</b>: %1<br>segment %2 of %3, frames %4-%5 (%6 frames, %7 s)<br>%8%9</p>")
+                    .arg(e->model()->labelText(s.label).toHtmlEscaped())
+                    .arg(row + 1).arg(e->document().segments.size()).arg(s.start).arg(s.end - 1).arg(s.end - s.start)
+                    .arg(fps.secondsOf(s.end - s.start), 0, 'f', 2)
+                    .arg(provenanceName(s.source), s.author.isEmpty() ? QString() : tr(" by %1").arg(s.author.toHtmlEscaped()));
+    }
+    for (const StreamInfo &s : demo.streams) {
+        const auto it = m_overlays.constFind(s.name);
+        const int frame = m_playhead - s.frameOffset;
+        if (it == m_overlays.constEnd() || frame < 0 || frame >= it->frameCount())
+            continue;
+        html += tr("<p><b>Prediction (%1)</b>: %2").arg(s.view.isEmpty() ? s.name : s.view, vocab.displayName(it->prediction[std::size_t(frame)]).toHtmlEscaped());
+        if (!it->confidence.empty())
+            html += tr(", confidence %1").arg(it->confidence[std::size_t(frame)], 0, 'f', 2);
+        const std::vector<int> members = it->setMembers(frame);
+        if (!members.empty()) {
+            html += tr("<br>prediction set (%1):").arg(members.size());
+            for (int c : members) {
+                const float p = it->probability(c, frame);
+                html += QStringLiteral("<br>&nbsp;&nbsp;%1%2").arg(vocab.displayName(c).toHtmlEscaped(), p >= 0 ? QStringLiteral(" %1").arg(p, 0, 'f', 3) : QString());
+            }
+        }
+        html += QStringLiteral("</p>");
+    }
+    m_inspector->setSummary(html);
+}
+
+void MainWindow::refreshStatus(const QString &stream)
+{
+    const StreamRef ref = m_dataset.find(stream);
+    if (!ref.isValid())
+        return;
+    const AnnotationEditor *e = m_workspace->openEditor(stream);
+    m_model->setStreamStatus(stream, DatasetTreeModel::statusText(m_dataset.annotationStatus(ref)), e && e->isModified());
+}
+
+void MainWindow::closeEvent(QCloseEvent *event)
+{
+    if (!askToKeepChanges(tr("Quit"))) {
+        event->ignore();
+        return;
+    }
+    m_playback->stop();
+    event->accept();
 }
 
 } // namespace xtas

@@ -1,44 +1,140 @@
 #pragma once
-// MainWindow: the workbench's first window: open a dataset folder (dataset.json or an MS-TCN
-// layout) and browse its demonstrations by domain and split; the selected stream's files and
-// properties show beside the tree, with a synchronised still of every view of its demonstration.
+// MainWindow: the workbench. Left, the dataset browser (demonstrations by domain and split, with
+// annotation status); centre, every wrist view of the selected demonstration, synchronised, with
+// the transport bar; bottom, the timeline (ground truth of the selected stream, predictions,
+// confidence, set size, flags, VLM suggestions); right, the inspector with the segment list.
+// Editing goes through the AnnotationWorkspace's editors (one undo stack per stream, grouped so
+// Undo/Redo follow the selected stream); autosave writes recovery files, offered back on the next
+// open; unsaved changes are asked about before they could be lost.
 
+#include "annotation/annotationworkspace.h"
+#include "annotation/streamoverlay.h"
 #include "data/dataset.h"
 
+#include <QHash>
 #include <QMainWindow>
+#include <QMessageBox>
 
+#include <functional>
+
+class QComboBox;
 class QLabel;
-class QTreeView;
 class QTextBrowser;
+class QTimer;
+class QTreeView;
+class QUndoGroup;
 
 namespace xtas {
 
 class DatasetTreeModel;
+class InspectorPanel;
+class PlaybackController;
+class TimelineWidget;
+class VideoPanel;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
 public:
-    explicit MainWindow(QString sampleFolder, QWidget *parent = nullptr);
+    // The questions the window asks (unsaved changes, recovery); tests replace it.
+    using Prompt = std::function<QMessageBox::StandardButton(const QString &title, const QString &text,
+                                                             QMessageBox::StandardButtons buttons)>;
+
+    explicit MainWindow(QString sampleFolder, QWidget *parent = nullptr, RecoveryStore recovery = RecoveryStore());
+    ~MainWindow() override;
 
     // Opens `folder`; on failure shows the error (unless `quiet`) and keeps the current dataset.
+    // Asks first when there are unsaved changes. `<folder>/predictions`, when present, is loaded.
     bool openDataset(const QString &folder, QString *error = nullptr, bool quiet = false);
     const Dataset &dataset() const { return m_dataset; }
     bool selectStream(const QString &name);
+    QString currentStream() const { return m_stream; }
+    AnnotationEditor *currentEditor() const;
+    AnnotationWorkspace *workspace() const { return m_workspace; }
+
+    // Prediction folder of `xtas predict` and suggestions.json of `xtas vlm` as timeline tracks.
+    bool loadPredictions(const QString &folder, QString *error = nullptr, bool quiet = false);
+    bool loadSuggestions(const QString &file, QString *error = nullptr, bool quiet = false);
+
+    void setPrompt(Prompt prompt) { m_prompt = std::move(prompt); }
+    void setAutosaveInterval(int ms);
+    int autosaveInterval() const;
+    void autosaveNow();
+
+    // The playhead on the demonstration timeline, and the ground-truth segment under it.
+    int playhead() const { return m_playhead; }
+    void seek(int demoFrame);
+    int currentSegment() const;
+    void applyPendingDigits();
+
     QTreeView *browser() const { return m_tree; }
+    TimelineWidget *timeline() const { return m_timeline; }
+    VideoPanel *videoPanel() const { return m_video; }
+    InspectorPanel *inspector() const { return m_inspector; }
+    PlaybackController *playback() const { return m_playback; }
+    QAction *action(const QString &objectName) const;
+
+protected:
+    void closeEvent(QCloseEvent *event) override;
 
 private:
+    void createActions();
+    QAction *addPlayerAction(QMenu *menu, const QString &name, const QString &text, const QList<QKeySequence> &keys,
+                             std::function<void()> slot);
     void openDialog();
     void showSelection();
-    void showPreview(const Demonstration &demo, const QString &current);
-    void createActions();
+    void showDetails(StreamRef ref);
+    void activateStream(const QString &name);
+    void rebuildTracks();
+    void updatePosition();
+    void updateActions();
+    void reportEdit(const Expected<void> &result);
+    bool askToKeepChanges(const QString &why);
+    void offerRecovery(AnnotationEditor *editor);
+    void refreshStatus(const QString &stream);
+    int streamOffset() const;
+
+    // Editing and navigation gestures (the actions call these).
+    void relabelCurrent(int label);
+    void openLabelPalette();
+    void splitAtPlayhead();
+    void mergeCurrent(bool withNext);
+    void deleteCurrent();
+    void stepFrames(int frames);
+    void jumpToSegmentEdge(bool end);
+    void jumpSegments(int delta);
+    void togglePlay();
+    void setSpeed(int quarters);
+    void typeDigit(int digit);
+    void saveCurrent();
+    void saveAll();
+    void exportGroundTruth();
+    void importGroundTruth();
 
     QString m_sampleFolder;
     Dataset m_dataset;
+    AnnotationWorkspace *m_workspace;
+    QUndoGroup *m_undoGroup;
     DatasetTreeModel *m_model = nullptr;
     QTreeView *m_tree = nullptr;
     QTextBrowser *m_details = nullptr;
-    QLabel *m_preview = nullptr;
+    QWidget *m_player = nullptr;
+    VideoPanel *m_video = nullptr;
+    TimelineWidget *m_timeline = nullptr;
+    InspectorPanel *m_inspector = nullptr;
+    PlaybackController *m_playback = nullptr;
+    QComboBox *m_speed = nullptr;
+    QLabel *m_position = nullptr;
     QLabel *m_status = nullptr;
+    QTimer *m_autosave = nullptr;
+    QTimer *m_digitTimer = nullptr;
+    QString m_digits;
+    QHash<QString, StreamOverlay> m_overlays;
+    QHash<QString, std::vector<VlmSuggestionView>> m_suggestions;
+    int m_demo = -1;
+    QString m_stream;
+    int m_playhead = 0;
+    bool m_loop = false;
+    Prompt m_prompt;
 };
 
 } // namespace xtas

@@ -1,5 +1,6 @@
 // xtas-workbench: the desktop workbench. Opens DATASET (default: the bundled sample).
 #include "mainwindow.h"
+#include "timelinewidget.h"
 
 #include <QApplication>
 #include <QCommandLineParser>
@@ -57,6 +58,9 @@ int main(int argc, char **argv)
     if (screenshot) {
         window.resize(1600, 900);
         window.show();
+        QApplication::processEvents();
+        // A third into the demonstration: every view has a frame there.
+        window.seek(window.timeline()->length() / 3);
         QApplication::processEvents();
         const QString file = parser.value(QStringLiteral("screenshot"));
         if (!window.grab().save(file, "PNG")) {

@@ -41,6 +41,11 @@ Expected<QImage> VideoFrameReader::frame(int index)
         return makeError(QStringLiteral("%1: no video open").arg(m_impl->path));
     if (index < 0 || index >= m_impl->frames)
         return makeError(QStringLiteral("%1: frame %2 is outside the video (0-%3)").arg(m_impl->path).arg(index).arg(m_impl->frames - 1));
+    // A short jump forward (playback that fell behind) decodes through; anything else seeks.
+    if (index > m_impl->next && m_impl->next >= 0 && index - m_impl->next <= 16) {
+        while (m_impl->next < index && m_impl->capture.grab())
+            ++m_impl->next;
+    }
     if (index != m_impl->next)
         m_impl->capture.set(cv::CAP_PROP_POS_FRAMES, index);
     cv::Mat bgr;
