@@ -15,3 +15,7 @@ endif()
 add_executable(bench_data bench_data.cpp)
 target_link_libraries(bench_data PRIVATE xtas_core benchmark::benchmark)
 target_compile_options(bench_data PRIVATE ${XTAS_WARNING_FLAGS})
+# Timeline paint time on a 100k-frame stream (the workbench must stay smooth on long streams).
+add_executable(bench_timeline bench_timeline.cpp)
+target_link_libraries(bench_timeline PRIVATE xtas_ui benchmark::benchmark)
+target_compile_options(bench_timeline PRIVATE ${XTAS_WARNING_FLAGS})
