@@ -20,7 +20,6 @@
 #include <QStatusBar>
 #include <QTextBrowser>
 #include <QTimer>
-#include <QToolBar>
 #include <QToolButton>
 #include <QTreeView>
 #include <QUndoGroup>
@@ -70,17 +69,11 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     m_speed->setCurrentIndex(2);
     m_speed->setToolTip(tr("Playback speed ([ slower, ] faster)"));
     m_speed->setFocusPolicy(Qt::NoFocus);
-    auto *transport = new QToolBar;
-    transport->setObjectName(QStringLiteral("transport"));
-    transport->setIconSize(QSize(16, 16));
-    transport->setToolButtonStyle(Qt::ToolButtonTextOnly);
     auto *playerLayout = new QVBoxLayout(m_player);
     playerLayout->setContentsMargins(4, 4, 4, 0);
     playerLayout->addWidget(m_video, 1);
     auto *transportRow = new QHBoxLayout;
-    transportRow->addWidget(transport);
-    transportRow->addStretch(1);
-    transportRow->addWidget(m_position);
+    m_transport = transportRow;
     playerLayout->addLayout(transportRow);
     // The timeline is as tall as its tracks; the views take the rest.
     m_timeline->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
@@ -113,10 +106,23 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     connect(m_digitTimer, &QTimer::timeout, this, &MainWindow::applyPendingDigits);
 
     createActions();
-    for (QAction *a : {action(QStringLiteral("play")), action(QStringLiteral("previousSegment")), action(QStringLiteral("previousFrame")),
-                       action(QStringLiteral("nextFrame")), action(QStringLiteral("nextSegment")), action(QStringLiteral("loop"))})
-        transport->addAction(a);
-    transport->addWidget(m_speed);
+    // The transport row: buttons for the player actions (short texts), speed, then the position.
+    const std::pair<const char *, QString> buttons[] = {
+        {"play", tr("Play")}, {"previousSegment", tr("|< Segment")}, {"previousFrame", tr("< Frame")},
+        {"nextFrame", tr("Frame >")}, {"nextSegment", tr("Segment >|")}, {"loop", tr("Loop")}};
+    for (const auto &[name, text] : buttons) {
+        QAction *a = action(QString::fromLatin1(name));
+        a->setIconText(text);
+        auto *button = new QToolButton;
+        button->setDefaultAction(a);
+        button->setToolButtonStyle(Qt::ToolButtonTextOnly);
+        button->setFocusPolicy(Qt::NoFocus);
+        button->setAutoRaise(true);
+        m_transport->addWidget(button);
+    }
+    m_transport->addWidget(m_speed);
+    m_transport->addStretch(1);
+    m_transport->addWidget(m_position);
 
     connect(m_tree->selectionModel(), &QItemSelectionModel::currentChanged, this, &MainWindow::showSelection);
     connect(m_tree, &QTreeView::activated, this, [this] { m_timeline->setFocus(); }); // Enter: start annotating
@@ -134,7 +140,9 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
         updatePosition();
     });
     connect(m_playback, &PlaybackController::playingChanged, this, [this](bool playing) {
-        action(QStringLiteral("play"))->setText(playing ? tr("Pause") : tr("Play"));
+        QAction *play = action(QStringLiteral("play"));
+        play->setText(playing ? tr("Pause") : tr("Play"));
+        play->setIconText(play->text());
     });
     connect(m_speed, &QComboBox::activated, this, [this](int index) { setSpeed(m_speed->itemData(index).toInt()); });
     connect(m_workspace, &AnnotationWorkspace::modifiedChanged, this, [this](const QString &stream, bool) {

@@ -18,6 +18,7 @@
 #include <functional>
 
 class QComboBox;
+class QHBoxLayout;
 class QLabel;
 class QTextBrowser;
 class QTimer;
@@ -122,6 +123,7 @@ private:
     TimelineWidget *m_timeline = nullptr;
     InspectorPanel *m_inspector = nullptr;
     PlaybackController *m_playback = nullptr;
+    QHBoxLayout *m_transport = nullptr;
     QComboBox *m_speed = nullptr;
     QLabel *m_position = nullptr;
     QLabel *m_status = nullptr;
