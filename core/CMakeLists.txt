@@ -19,11 +19,17 @@ add_library(xtas_core STATIC
   annotation/playbackclock.h annotation/playbackclock.cpp
   annotation/streamoverlay.h annotation/streamoverlay.cpp
   annotation/annotationworkspace.h annotation/annotationworkspace.cpp
+  jobs/job.h jobs/job.cpp
+  jobs/threadjob.h jobs/threadjob.cpp
+  jobs/processjob.h jobs/processjob.cpp
+  jobs/jobqueue.h jobs/jobqueue.cpp
+  app/workbenchsettings.h app/workbenchsettings.cpp
   eval/metrics.h eval/metrics.cpp
   eval/folderscoring.h eval/folderscoring.cpp
   eval/seedstats.h
   uncertainty/temperaturescaling.h uncertainty/temperaturescaling.cpp
   uncertainty/conformal.h uncertainty/conformal.cpp
+  uncertainty/calibratedframes.h uncertainty/calibratedframes.cpp
   uncertainty/predictionfolder.h uncertainty/predictionfolder.cpp
   uncertainty/conformalstudy.h uncertainty/conformalstudy.cpp
   vlm/answerparser.h vlm/answerparser.cpp
@@ -63,6 +69,7 @@ add_library(xtas_ml STATIC
   ml/torchutil.h ml/torchutil.cpp
   ml/modelprobe.h ml/modelprobe.cpp
   ml/splitinference.h ml/splitinference.cpp
+  ml/overlaypredictor.h ml/overlaypredictor.cpp
   ml/featureextractor.h ml/featureextractor.cpp
   ml/backboneprobe.h ml/backboneprobe.cpp
   experiments/transferexperiment.h experiments/transferexperiment.cpp

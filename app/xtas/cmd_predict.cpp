@@ -6,6 +6,7 @@
 #include "ml/segmenter.h"
 #include "ml/splitinference.h"
 #include "ml/trainer.h"
+#include "uncertainty/calibratedframes.h"
 #include "uncertainty/conformal.h"
 #include "uncertainty/temperaturescaling.h"
 
@@ -92,20 +93,16 @@ int runPredict(const QStringList &args)
         if (ok)
             ok = writeLabelFile(outDir.filePath(name + QStringLiteral(".txt")), Segmenter::argmax(*logits), loaded->dataset.vocabulary);
         if (ok && thresholds) {
-            const FloatMatrix probs = softmaxColumns(*logits, temperature);
-            const ByteMatrix sets = predictionSets(probs, *thresholds, setsMethod == QLatin1String("global") ? ConformalMethod::Global : ConformalMethod::Classwise);
-            const std::vector<float> best = frameConfidence(probs);
-            FloatMatrix confidence(1, probs.cols()), size(1, probs.cols());
-            for (int t = 0; t < probs.cols(); ++t) {
-                int members = 0;
-                for (int c = 0; c < probs.rows(); ++c)
-                    members += sets.at(c, t);
-                confidence.set(0, t, best[std::size_t(t)]);
-                size.set(0, t, float(members));
+            const CalibratedFrames frames = calibrateFrames(*logits, temperature, thresholds,
+                                                            setsMethod == QLatin1String("global") ? ConformalMethod::Global : ConformalMethod::Classwise);
+            FloatMatrix confidence(1, logits->cols()), size(1, logits->cols());
+            for (int t = 0; t < logits->cols(); ++t) {
+                confidence.set(0, t, frames.confidence[std::size_t(t)]);
+                size.set(0, t, frames.setSize[std::size_t(t)]);
             }
             ok = writeNpy(outDir.filePath(name + QStringLiteral(".confidence.npy")), confidence);
             if (ok)
-                ok = writeNpy(outDir.filePath(name + QStringLiteral(".sets.npy")), sets);
+                ok = writeNpy(outDir.filePath(name + QStringLiteral(".sets.npy")), *frames.sets);
             if (ok)
                 ok = writeNpy(outDir.filePath(name + QStringLiteral(".setsize.npy")), size);
         }

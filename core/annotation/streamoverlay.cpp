@@ -38,6 +38,15 @@ float StreamOverlay::probability(int label, int frame) const
     return probabilities[std::size_t(frame) * std::size_t(classes) + std::size_t(label)];
 }
 
+void StreamOverlay::setProbabilities(const FloatMatrix &probs)
+{
+    classes = probs.rows();
+    probabilities.resize(std::size_t(probs.cols()) * std::size_t(classes));
+    for (int c = 0; c < classes; ++c)
+        for (int t = 0; t < probs.cols(); ++t)
+            probabilities[std::size_t(t) * std::size_t(classes) + std::size_t(c)] = probs.at(c, t);
+}
+
 std::vector<int> StreamOverlay::setMembers(int frame) const
 {
     std::vector<int> members;
@@ -91,11 +100,7 @@ Expected<std::optional<StreamOverlay>> loadStreamOverlay(const QString &predDir,
         if (logits->cols() != n)
             return makeError(QStringLiteral("%1: %2 frames, but %3 has %4").arg(file(".logits.npy")).arg(logits->cols()).arg(file(".txt")).arg(n));
         const FloatMatrix probs = softmaxColumns(*logits);
-        out.classes = probs.rows();
-        out.probabilities.resize(std::size_t(n) * std::size_t(out.classes));
-        for (int c = 0; c < out.classes; ++c)
-            for (int t = 0; t < n; ++t)
-                out.probabilities[std::size_t(t) * std::size_t(out.classes) + std::size_t(c)] = probs.at(c, t);
+        out.setProbabilities(probs);
         out.confidence = frameConfidence(probs);
     }
     if (QFileInfo::exists(file(".confidence.npy"))) { // temperature-scaled: preferred over raw softmax

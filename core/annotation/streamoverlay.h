@@ -37,9 +37,10 @@ struct StreamOverlay {
     int frameCount() const { return int(prediction.size()); }
     // Set members of `frame`, most probable first when logits were loaded (else by class id).
     std::vector<int> setMembers(int frame) const;
-    std::vector<float> probabilities; // C x T softmax, column-major by frame; empty when no logits
+    std::vector<float> probabilities; // softmax per frame, frame-major (T x C); empty when no logits
     int classes = 0;
     float probability(int label, int frame) const;
+    void setProbabilities(const FloatMatrix &probs); // probs: C x T
 };
 
 // The overlay of `stream` from `predDir`; `frames` (>= 0) is the frame count it must have.

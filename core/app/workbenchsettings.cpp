@@ -1,0 +1,50 @@
+#include "app/workbenchsettings.h"
+
+namespace xtas {
+
+WorkbenchSettings WorkbenchSettings::load(QSettings &s)
+{
+    WorkbenchSettings out;
+    out.vlm.endpoint = s.value(QStringLiteral("vlm/endpoint")).toString();
+    out.vlm.model = s.value(QStringLiteral("vlm/model")).toString();
+    out.vlm.maxTokens = std::clamp(s.value(QStringLiteral("vlm/maxTokens"), out.vlm.maxTokens).toInt(), 1, 4096);
+    out.vlm.temperature = std::clamp(s.value(QStringLiteral("vlm/temperature"), out.vlm.temperature).toDouble(), 0.0, 2.0);
+    out.vlm.timeoutMs = std::clamp(s.value(QStringLiteral("vlm/timeoutMs"), out.vlm.timeoutMs).toInt(), 1000, 3600000);
+    out.threads = std::clamp(s.value(QStringLiteral("threads"), 0).toInt(), 0, 1024);
+    out.autosaveSeconds = std::clamp(s.value(QStringLiteral("autosaveSeconds"), out.autosaveSeconds).toInt(), 0, 3600);
+    out.language = s.value(QStringLiteral("language")).toString();
+    out.modelBundle = s.value(QStringLiteral("modelBundle")).toString();
+    out.backbone = s.value(QStringLiteral("backbone")).toString();
+    return out;
+}
+
+void WorkbenchSettings::save(QSettings &s) const
+{
+    s.setValue(QStringLiteral("vlm/endpoint"), vlm.endpoint);
+    s.setValue(QStringLiteral("vlm/model"), vlm.model);
+    s.setValue(QStringLiteral("vlm/maxTokens"), vlm.maxTokens);
+    s.setValue(QStringLiteral("vlm/temperature"), vlm.temperature);
+    s.setValue(QStringLiteral("vlm/timeoutMs"), vlm.timeoutMs);
+    s.setValue(QStringLiteral("threads"), threads);
+    s.setValue(QStringLiteral("autosaveSeconds"), autosaveSeconds);
+    s.setValue(QStringLiteral("language"), language);
+    s.setValue(QStringLiteral("modelBundle"), modelBundle);
+    s.setValue(QStringLiteral("backbone"), backbone);
+    s.sync();
+}
+
+bool WorkbenchSettings::operator==(const WorkbenchSettings &o) const
+{
+    return vlm.endpoint == o.vlm.endpoint && vlm.model == o.vlm.model && vlm.maxTokens == o.vlm.maxTokens
+           && vlm.temperature == o.vlm.temperature && vlm.timeoutMs == o.vlm.timeoutMs && threads == o.threads
+           && autosaveSeconds == o.autosaveSeconds && language == o.language && modelBundle == o.modelBundle && backbone == o.backbone;
+}
+
+QList<std::pair<QString, QString>> WorkbenchSettings::languages()
+{
+    return {{QStringLiteral("en"), QStringLiteral("English")},
+            {QStringLiteral("de"), QStringLiteral("Deutsch")},
+            {QStringLiteral("zh_CN"), QStringLiteral("简体中文")}};
+}
+
+} // namespace xtas

@@ -1,0 +1,135 @@
+#include "jobs/processjob.h"
+
+#include <QFileInfo>
+#include <QTimer>
+
+namespace xtas {
+
+ProcessJob::ProcessJob(QString title, QString program, QStringList arguments, QObject *parent)
+    : Job(std::move(title), Lane::Process, parent), m_program(std::move(program)), m_arguments(std::move(arguments))
+{
+}
+
+QString ProcessJob::commandLine() const
+{
+    QStringList parts{m_program};
+    for (const QString &a : m_arguments)
+        parts << (a.contains(QLatin1Char(' ')) ? QStringLiteral("\"%1\"").arg(a) : a);
+    return parts.join(QLatin1Char(' '));
+}
+
+void ProcessJob::run()
+{
+    m_process = new QProcess(this);
+    appendLog(QStringLiteral("$ %1").arg(commandLine()));
+    connect(m_process, &QProcess::readyReadStandardOutput, this, [this] { readLines(QProcess::StandardOutput); });
+    connect(m_process, &QProcess::readyReadStandardError, this, [this] { readLines(QProcess::StandardError); });
+    connect(m_process, &QProcess::errorOccurred, this, [this](QProcess::ProcessError e) {
+        if (e == QProcess::FailedToStart)
+            finish(State::Failed, tr("%1 could not be started: %2").arg(m_program, m_process->errorString()));
+    });
+    connect(m_process, &QProcess::finished, this, [this](int code, QProcess::ExitStatus status) {
+        readLines(QProcess::StandardOutput);
+        readLines(QProcess::StandardError);
+        m_exitCode = status == QProcess::NormalExit ? code : -1;
+        if (m_cancelRequested)
+            finish(State::Cancelled);
+        else if (status == QProcess::CrashExit)
+            finish(State::Failed, tr("%1 crashed%2").arg(QFileInfo(m_program).fileName(), m_lastError.isEmpty() ? QString() : QStringLiteral(": ") + m_lastError));
+        else if (code != 0)
+            finish(State::Failed, m_lastError.isEmpty() ? tr("%1 exited with code %2").arg(QFileInfo(m_program).fileName()).arg(code) : m_lastError);
+        else
+            finish(State::Succeeded);
+    });
+    setProgress(-1, tr("running"));
+    m_process->start(m_program, m_arguments);
+}
+
+void ProcessJob::readLines(QProcess::ProcessChannel channel)
+{
+    if (!m_process)
+        return;
+    m_process->setReadChannel(channel);
+    QByteArray &partial = m_partial[channel == QProcess::StandardError ? 1 : 0];
+    partial += m_process->readAll();
+    int newline;
+    while ((newline = partial.indexOf('\n')) >= 0) {
+        const QString line = QString::fromUtf8(partial.left(newline)).trimmed();
+        partial.remove(0, newline + 1);
+        if (line.isEmpty())
+            continue;
+        appendLog(line);
+        // xtas prints its errors as "xtas COMMAND: message".
+        if (channel == QProcess::StandardError && line.startsWith(QLatin1String("xtas ")) && line.contains(QLatin1String(": ")))
+            m_lastError = line;
+        onLine(line);
+    }
+}
+
+void ProcessJob::cancel()
+{
+    if (state() == State::Queued) {
+        finish(State::Cancelled);
+        return;
+    }
+    if (!m_process || m_process->state() == QProcess::NotRunning)
+        return;
+    m_cancelRequested = true;
+    setProgress(progress(), tr("cancelling"));
+    m_process->terminate(); // xtas saves and exits 130
+    QTimer::singleShot(m_killAfterMs, m_process, [p = m_process] {
+        if (p->state() != QProcess::NotRunning)
+            p->kill();
+    });
+}
+
+std::optional<TrainEpochLine> parseTrainEpochLine(const QString &line)
+{
+    const QStringList t = line.split(QLatin1Char(' '), Qt::SkipEmptyParts);
+    if (t.size() < 2 || t[0] != QLatin1String("epoch") || t.size() % 2 != 0)
+        return std::nullopt;
+    TrainEpochLine out;
+    const QStringList ep = t[1].split(QLatin1Char('/'));
+    bool ok1 = false, ok2 = false;
+    if (ep.size() != 2 || (out.epoch = ep[0].toInt(&ok1), out.epochs = ep[1].toInt(&ok2), !ok1 || !ok2))
+        return std::nullopt;
+    bool sawLoss = false;
+    for (int i = 2; i + 1 < t.size(); i += 2) {
+        bool ok = false;
+        const double v = t[i + 1].toDouble(&ok);
+        if (!ok)
+            return std::nullopt;
+        const QString &k = t[i];
+        if (k == QLatin1String("loss")) { out.loss = v; sawLoss = true; }
+        else if (k == QLatin1String("train_acc")) out.trainAccuracy = v;
+        else if (k == QLatin1String("val_loss")) out.valLoss = v;
+        else if (k == QLatin1String("val_acc")) out.valAccuracy = v;
+        else if (k == QLatin1String("val_edit")) out.valEdit = v;
+        else if (k == QLatin1String("val_f1_50")) out.valF1 = v;
+        else if (k == QLatin1String("seconds")) out.seconds = v;
+        else if (k == QLatin1String("eta")) out.etaSeconds = v;
+    }
+    if (!sawLoss)
+        return std::nullopt;
+    return out;
+}
+
+TrainJob::TrainJob(QString title, QString program, QStringList arguments, QString outBundle, QObject *parent)
+    : ProcessJob(std::move(title), std::move(program), std::move(arguments), parent), m_outBundle(std::move(outBundle))
+{
+}
+
+void TrainJob::onLine(const QString &line)
+{
+    const std::optional<TrainEpochLine> e = parseTrainEpochLine(line);
+    if (!e)
+        return;
+    m_history.push_back(*e);
+    const int eta = int(e->etaSeconds);
+    setProgress(e->epochs > 0 ? double(e->epoch) / e->epochs : -1,
+                tr("epoch %1/%2, loss %3, %4 left").arg(e->epoch).arg(e->epochs).arg(e->loss, 0, 'f', 3)
+                    .arg(eta >= 60 ? tr("%1 min").arg(eta / 60) : tr("%1 s").arg(eta)));
+    Q_EMIT epochFinished(*e);
+}
+
+} // namespace xtas

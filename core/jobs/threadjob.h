@@ -1,0 +1,50 @@
+#pragma once
+// ThreadJob: a Job whose work is a function run on its own worker thread. The function gets a
+// JobContext to report progress and log lines (delivered queued to the job's thread) and to see
+// whether cancel() was asked; it returns an error message or an empty string. The GUI thread
+// never waits for it.
+
+#include "jobs/job.h"
+
+#include <atomic>
+#include <functional>
+#include <memory>
+
+class QThread;
+
+namespace xtas {
+
+class JobContext {
+public:
+    bool cancelled() const { return m_cancel->load(); }
+    // Thread-safe; the newest value wins.
+    void progress(double fraction, const QString &status) const;
+    void log(const QString &line) const;
+
+private:
+    friend class ThreadJob;
+    class ThreadJob *m_job = nullptr;
+    std::shared_ptr<std::atomic<bool>> m_cancel;
+};
+
+class ThreadJob : public Job {
+    Q_OBJECT
+public:
+    using Work = std::function<QString(const JobContext &context)>;
+    ThreadJob(QString title, Work work, QObject *parent = nullptr);
+    ~ThreadJob() override;
+    void cancel() override;
+    // The cancel flag the work sees (for APIs that take a std::atomic<bool>*).
+    std::atomic<bool> *cancelFlag() const { return m_cancel.get(); }
+
+protected:
+    void run() override;
+
+private:
+    friend class JobContext;
+    Work m_work;
+    std::shared_ptr<std::atomic<bool>> m_cancel;
+    QThread *m_thread = nullptr;
+};
+
+} // namespace xtas
