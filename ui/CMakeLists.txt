@@ -1,6 +1,11 @@
-# xtas_ui: Qt Widgets on top of xtas_core. No ML or file-format work here.
+# xtas_ui: Qt Widgets on top of the core (xtas_core, and xtas_ml's plain-C++ API for inference
+# jobs). No ML or file-format work here.
 add_library(xtas_ui STATIC
-  mainwindow.h mainwindow.cpp mainwindow_editing.cpp
+  mainwindow.h mainwindow.cpp mainwindow_editing.cpp mainwindow_jobs.cpp
+  jobspanel.h jobspanel.cpp
+  trainingcurves.h trainingcurves.cpp
+  finetunedialog.h finetunedialog.cpp
+  settingsdialog.h settingsdialog.cpp
   timelinewidget.h timelinewidget.cpp
   videopanel.h videopanel.cpp
   labelpalette.h labelpalette.cpp
@@ -10,5 +15,5 @@ add_library(xtas_ui STATIC
   ${CMAKE_SOURCE_DIR}/resources/resources.qrc
 )
 target_include_directories(xtas_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(xtas_ui PUBLIC xtas_core Qt6::Widgets)
+target_link_libraries(xtas_ui PUBLIC xtas_ml Qt6::Widgets)
 target_compile_options(xtas_ui PRIVATE ${XTAS_WARNING_FLAGS})

@@ -3,6 +3,7 @@
 #include "annotation/playbackclock.h"
 #include "datasettreemodel.h"
 #include "inspectorpanel.h"
+#include "jobs/jobqueue.h"
 #include "playbackcontroller.h"
 #include "timelinewidget.h"
 #include "videopanel.h"
@@ -16,7 +17,9 @@
 #include <QFileInfo>
 #include <QHeaderView>
 #include <QLabel>
+#include <QMenu>
 #include <QSplitter>
+#include <QSettings>
 #include <QStatusBar>
 #include <QTextBrowser>
 #include <QTimer>
@@ -105,7 +108,13 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     m_digitTimer->setInterval(700);
     connect(m_digitTimer, &QTimer::timeout, this, &MainWindow::applyPendingDigits);
 
+    m_jobs = new JobQueue(this);
     createActions();
+    createModelActions();
+    {
+        QSettings store;
+        applySettings(WorkbenchSettings::load(store));
+    }
     // The transport row: buttons for the player actions (short texts), speed, then the position.
     const std::pair<const char *, QString> buttons[] = {
         {"play", tr("Play")}, {"previousSegment", tr("|< Segment")}, {"previousFrame", tr("< Frame")},
@@ -202,6 +211,24 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
     m_details->clear();
     m_timeline->setVocabulary(m_dataset.vocabulary);
     m_timeline->setMessage(tr("Select a stream in the dataset browser."));
+    m_splitMenu->clear();
+    for (const QString &split : m_dataset.splitNames())
+        m_splitMenu->addAction(split, this, [this, split] {
+            QStringList streams;
+            for (const StreamRef ref : m_dataset.streamsInSplit(split))
+                streams << m_dataset.stream(ref).name;
+            runInference(streams);
+        });
+    // The model: the one used last if it still exists, else the dataset's own (models/*/).
+    if (m_bundle.isEmpty() || !QFileInfo::exists(QDir(m_bundle).filePath(QStringLiteral("model.json")))) {
+        m_bundle.clear();
+        if (QFileInfo::exists(QDir(m_settings.modelBundle).filePath(QStringLiteral("model.json"))))
+            m_bundle = m_settings.modelBundle;
+        const QDir models(QDir(m_dataset.root).filePath(QStringLiteral("models")));
+        for (const QString &name : models.entryList(QDir::Dirs | QDir::NoDotAndDotDot, QDir::Name))
+            if (m_bundle.isEmpty() && QFileInfo::exists(models.filePath(name + QStringLiteral("/model.json"))))
+                m_bundle = models.filePath(name);
+    }
     const QString predictions = QDir(m_dataset.root).filePath(QStringLiteral("predictions"));
     if (QFileInfo(predictions).isDir())
         loadPredictions(predictions, nullptr, true);
@@ -536,10 +563,12 @@ void MainWindow::refreshStatus(const QString &stream)
 
 void MainWindow::closeEvent(QCloseEvent *event)
 {
-    if (!askToKeepChanges(tr("Quit"))) {
+    if (!askAboutRunningJobs() || !askToKeepChanges(tr("Quit"))) {
         event->ignore();
         return;
     }
+    QSettings store;
+    m_settings.save(store);
     m_playback->stop();
     event->accept();
 }

@@ -9,6 +9,7 @@
 
 #include "annotation/annotationworkspace.h"
 #include "annotation/streamoverlay.h"
+#include "app/workbenchsettings.h"
 #include "data/dataset.h"
 
 #include <QHash>
@@ -28,6 +29,9 @@ class QUndoGroup;
 namespace xtas {
 
 class DatasetTreeModel;
+class Job;
+class JobQueue;
+class JobsPanel;
 class InspectorPanel;
 class PlaybackController;
 class TimelineWidget;
@@ -57,6 +61,23 @@ public:
     bool loadSuggestions(const QString &file, QString *error = nullptr, bool quiet = false);
 
     void setPrompt(Prompt prompt) { m_prompt = std::move(prompt); }
+
+    // Model in the loop. The model bundle used for inference (default: the dataset's models/).
+    QString modelBundle() const { return m_bundle; }
+    void setModelBundle(const QString &folder);
+    // Queues an inference job on these streams; their overlays replace the old ones when done.
+    Job *runInference(const QStringList &streams);
+    // The same, synchronously (for --screenshot): false with the error when it fails.
+    bool runInferenceNow(const QStringList &streams, QString *error);
+    QStringList currentDemonstrationStreams() const;
+    // Queues `xtas train ARGS` (the fine-tuning dialog's arguments).
+    Job *startTraining(const QStringList &arguments, const QString &outBundle);
+    JobQueue *jobs() const { return m_jobs; }
+    JobsPanel *jobsPanel() const { return m_jobsPanel; }
+    // The xtas program the jobs run: $XTAS_CLI, else next to this program, else on PATH.
+    static QString xtasProgram();
+    const WorkbenchSettings &settings() const { return m_settings; }
+    void applySettings(const WorkbenchSettings &settings);
     void setAutosaveInterval(int ms);
     int autosaveInterval() const;
     void autosaveNow();
@@ -93,6 +114,12 @@ private:
     void offerRecovery(AnnotationEditor *editor);
     void refreshStatus(const QString &stream);
     int streamOffset() const;
+    void createModelActions();
+    void openFineTuneDialog();
+    void openSettingsDialog();
+    void openExtractDialog();
+    void reloadDatasetFiles();
+    bool askAboutRunningJobs();
 
     // Editing and navigation gestures (the actions call these).
     void relabelCurrent(int label);
@@ -137,6 +164,11 @@ private:
     int m_playhead = 0;
     bool m_loop = false;
     Prompt m_prompt;
+    WorkbenchSettings m_settings;
+    QString m_bundle;
+    JobQueue *m_jobs = nullptr;
+    JobsPanel *m_jobsPanel = nullptr;
+    QMenu *m_splitMenu = nullptr;
 };
 
 } // namespace xtas

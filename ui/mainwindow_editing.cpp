@@ -146,9 +146,14 @@ void MainWindow::updateActions()
             a->setEnabled(editable);
     if (QAction *a = action(QStringLiteral("saveAll")))
         a->setEnabled(m_workspace->hasUnsavedChanges() || editable);
-    for (const char *name : {"loadPredictions", "loadSuggestions"})
+    for (const char *name : {"loadPredictions", "loadSuggestions", "fineTune", "extractFeatures"})
         if (QAction *a = action(QString::fromLatin1(name)))
             a->setEnabled(!m_dataset.root.isEmpty());
+    for (const char *name : {"inferStream", "inferDemo"})
+        if (QAction *a = action(QString::fromLatin1(name)))
+            a->setEnabled(!m_bundle.isEmpty() && !m_stream.isEmpty());
+    if (m_splitMenu)
+        m_splitMenu->setEnabled(!m_bundle.isEmpty());
 }
 
 void MainWindow::openDialog()

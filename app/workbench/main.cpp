@@ -59,6 +59,9 @@ int main(int argc, char **argv)
         window.resize(1600, 900);
         window.show();
         QApplication::processEvents();
+        // With a model (the sample ships one), its tracks are part of the picture.
+        if (!window.modelBundle().isEmpty() && !window.runInferenceNow(window.currentDemonstrationStreams(), &error))
+            fprintf(stderr, "xtas-workbench: inference failed: %s\n", qPrintable(error));
         // A third into the demonstration: every view has a frame there.
         window.seek(window.timeline()->length() / 3);
         QApplication::processEvents();

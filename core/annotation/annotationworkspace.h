@@ -24,6 +24,8 @@ public:
     // Drops every editor (ask about unsaved changes first) and starts on `dataset`.
     void setDataset(const Dataset &dataset);
     const Dataset &dataset() const { return m_dataset; }
+    // The same dataset re-read (e.g. new feature files): keeps every editor.
+    void replaceDataset(const Dataset &dataset) { m_dataset = dataset; }
     const RecoveryStore &recoveryStore() const { return m_store; }
 
     // The editor of `stream`, opened on first use. Errors: no such stream, an annotation document

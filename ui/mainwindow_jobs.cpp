@@ -1,0 +1,293 @@
+// MainWindow's model-in-the-loop part: choosing a model bundle, inference jobs whose results
+// become timeline tracks, fine-tuning and feature-extraction jobs through the xtas program, the
+// jobs panel, and the settings.
+#include "mainwindow.h"
+
+#include "datasettreemodel.h"
+#include "finetunedialog.h"
+#include "jobs/jobqueue.h"
+#include "jobs/processjob.h"
+#include "jobs/threadjob.h"
+#include "jobspanel.h"
+#include "ml/overlaypredictor.h"
+#include "ml/trainer.h"
+#include "settingsdialog.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QDir>
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMenuBar>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTimer>
+#include <QTreeView>
+
+namespace xtas {
+
+QString MainWindow::xtasProgram()
+{
+    if (const QString env = qEnvironmentVariable("XTAS_CLI"); !env.isEmpty())
+        return env;
+    const QString beside = QDir(QCoreApplication::applicationDirPath()).filePath(QStringLiteral("xtas"));
+    return QFileInfo(beside).isExecutable() ? beside : QStringLiteral("xtas");
+}
+
+void MainWindow::createModelActions()
+{
+    m_jobsPanel = new JobsPanel(m_jobs);
+    auto *dock = new QDockWidget(tr("Jobs"), this);
+    dock->setObjectName(QStringLiteral("jobsDock"));
+    dock->setWidget(m_jobsPanel);
+    addDockWidget(Qt::RightDockWidgetArea, dock);
+    dock->hide();
+
+    QMenu *model = menuBar()->addMenu(tr("&Model"));
+    menuBar()->insertMenu(menuBar()->actions().value(menuBar()->actions().size() - 2), model); // before View/Help
+    const auto named = [](QAction *a, const QString &name) {
+        a->setObjectName(name);
+        return a;
+    };
+    named(model->addAction(tr("&Choose Model Bundle..."), this, [this] {
+        const QString dir = QFileDialog::getExistingDirectory(this, tr("Model Bundle (model.json + model.pt)"),
+                                                              m_bundle.isEmpty() ? m_dataset.root : m_bundle);
+        if (!dir.isEmpty())
+            setModelBundle(dir);
+    }), QStringLiteral("chooseModel"));
+    named(model->addAction(tr("Run Inference on &Stream"), this, [this] { runInference({m_stream}); }), QStringLiteral("inferStream"))
+        ->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+    named(model->addAction(tr("Run Inference on &Demonstration"), this, [this] { runInference(currentDemonstrationStreams()); }),
+          QStringLiteral("inferDemo"))
+        ->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_R));
+    m_splitMenu = model->addMenu(tr("Run Inference on S&plit"));
+    m_splitMenu->setObjectName(QStringLiteral("inferSplitMenu"));
+    model->addSeparator();
+    named(model->addAction(tr("&Fine-tune..."), this, &MainWindow::openFineTuneDialog), QStringLiteral("fineTune"))
+        ->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_T));
+    named(model->addAction(tr("&Extract Features..."), this, &MainWindow::openExtractDialog), QStringLiteral("extractFeatures"));
+    model->addSeparator();
+    named(model->addAction(tr("Show &Jobs"), this, [dock] { dock->setVisible(!dock->isVisible()); }), QStringLiteral("showJobs"))
+        ->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_J));
+    named(model->addAction(tr("&Settings..."), this, &MainWindow::openSettingsDialog), QStringLiteral("settings"))
+        ->setShortcut(QKeySequence::Preferences);
+
+    connect(m_jobs, &JobQueue::jobAdded, this, [dock] { dock->show(); });
+    connect(m_jobs, &JobQueue::jobFinished, this, [this](Job *job, bool ok) {
+        if (!ok && job->state() == Job::State::Failed)
+            m_status->setText(tr("%1 failed: %2").arg(job->title(), job->error()));
+        else
+            m_status->setText(tr("%1: %2").arg(job->title(), Job::stateName(job->state())));
+    });
+}
+
+void MainWindow::applySettings(const WorkbenchSettings &settings)
+{
+    m_settings = settings;
+    if (settings.autosaveSeconds > 0) {
+        setAutosaveInterval(settings.autosaveSeconds * 1000);
+        m_autosave->start();
+    } else {
+        m_autosave->stop();
+    }
+}
+
+void MainWindow::openSettingsDialog()
+{
+    SettingsDialog dialog(m_settings, this);
+    if (dialog.exec() != QDialog::Accepted)
+        return;
+    const WorkbenchSettings next = dialog.settings();
+    const bool languageChanged = next.language != m_settings.language;
+    applySettings(next);
+    QSettings store;
+    m_settings.save(store);
+    if (languageChanged)
+        m_status->setText(tr("The language changes when the workbench is started again."));
+}
+
+void MainWindow::setModelBundle(const QString &folder)
+{
+    if (!QFileInfo::exists(QDir(folder).filePath(QStringLiteral("model.json")))) {
+        m_status->setText(tr("%1 is not a model bundle (no model.json)").arg(QDir::toNativeSeparators(folder)));
+        return;
+    }
+    m_bundle = QDir::cleanPath(folder);
+    m_settings.modelBundle = m_bundle;
+    m_status->setText(tr("Model: %1").arg(QDir::toNativeSeparators(m_bundle)));
+    updateActions();
+}
+
+QStringList MainWindow::currentDemonstrationStreams() const
+{
+    QStringList out;
+    if (m_demo >= 0)
+        for (const StreamInfo &s : m_dataset.demonstrations[std::size_t(m_demo)].streams)
+            out << s.name;
+    return out;
+}
+
+namespace {
+
+// The worker's part of an inference job: plain values in, overlays out.
+QString predictOverlays(const Dataset &dataset, const QString &bundle, const QStringList &streams, int threads, const JobContext *context,
+                        std::vector<StreamOverlay> *out)
+{
+    setTorchThreads(threads);
+    Expected<OverlayPredictor> predictor = OverlayPredictor::load(bundle, dataset.vocabulary);
+    if (!predictor)
+        return predictor.error();
+    for (int i = 0; i < streams.size(); ++i) {
+        if (context && context->cancelled())
+            return QString();
+        if (context)
+            context->progress(double(i) / streams.size(), QCoreApplication::translate("xtas::MainWindow", "%1 (%2 of %3)").arg(streams[i]).arg(i + 1).arg(streams.size()));
+        Expected<StreamOverlay> overlay = predictor->predict(dataset, dataset.find(streams[i]));
+        if (!overlay)
+            return overlay.error();
+        out->push_back(std::move(*overlay));
+    }
+    return QString();
+}
+
+} // namespace
+
+Job *MainWindow::runInference(const QStringList &streams)
+{
+    if (m_bundle.isEmpty()) {
+        m_status->setText(tr("Choose a model bundle first (Model > Choose Model Bundle)"));
+        return nullptr;
+    }
+    QStringList valid;
+    for (const QString &s : streams)
+        if (m_dataset.find(s).isValid())
+            valid << s;
+    if (valid.isEmpty())
+        return nullptr;
+    auto results = std::make_shared<std::vector<StreamOverlay>>();
+    const QString title = valid.size() == 1 ? tr("Inference on %1").arg(valid.front()) : tr("Inference on %n streams", nullptr, int(valid.size()));
+    auto *job = new ThreadJob(title, [dataset = m_dataset, bundle = m_bundle, valid, threads = m_settings.threads, results](const JobContext &context) {
+        return predictOverlays(dataset, bundle, valid, threads, &context, results.get());
+    });
+    connect(job, &Job::finished, this, [this, results, job](bool ok) {
+        // Whatever finished before a cancel is kept.
+        for (StreamOverlay &o : *results) {
+            o.suggestions = m_suggestions.value(o.stream);
+            m_overlays.insert(o.stream, std::move(o));
+        }
+        rebuildTracks();
+        updatePosition();
+        if (ok)
+            m_status->setText(tr("%1: done (%2)").arg(job->title(), QFileInfo(m_bundle).fileName()));
+    });
+    m_jobs->enqueue(job);
+    return job;
+}
+
+bool MainWindow::runInferenceNow(const QStringList &streams, QString *error)
+{
+    std::vector<StreamOverlay> results;
+    const QString failed = predictOverlays(m_dataset, m_bundle, streams, m_settings.threads, nullptr, &results);
+    if (!failed.isEmpty()) {
+        if (error)
+            *error = failed;
+        return false;
+    }
+    for (StreamOverlay &o : results)
+        m_overlays.insert(o.stream, std::move(o));
+    rebuildTracks();
+    updatePosition();
+    return true;
+}
+
+Job *MainWindow::startTraining(const QStringList &arguments, const QString &outBundle)
+{
+    auto *job = new TrainJob(tr("Fine-tune %1").arg(QFileInfo(outBundle).fileName()), xtasProgram(), arguments, outBundle);
+    connect(job, &Job::finished, this, [this, job](bool ok) {
+        if (!ok)
+            return;
+        const auto answer = m_prompt(tr("Fine-tuning finished"),
+                                     tr("%1 is trained. Use it for inference now?").arg(QDir::toNativeSeparators(job->outBundle())),
+                                     QMessageBox::Yes | QMessageBox::No);
+        if (answer == QMessageBox::Yes)
+            setModelBundle(job->outBundle());
+    });
+    m_jobs->enqueue(job);
+    return job;
+}
+
+void MainWindow::openFineTuneDialog()
+{
+    if (m_dataset.root.isEmpty())
+        return;
+    FineTuneDialog dialog(m_dataset, m_bundle, m_settings.threads, this);
+    if (dialog.exec() == QDialog::Accepted)
+        startTraining(dialog.arguments(), dialog.outputBundle());
+}
+
+void MainWindow::openExtractDialog()
+{
+    if (m_dataset.root.isEmpty())
+        return;
+    const QString backbone = QFileDialog::getOpenFileName(this, tr("X3D-M Backbone (TorchScript, see README: tools/export_x3d.py)"),
+                                                          m_settings.backbone, tr("TorchScript (*.pt)"));
+    if (backbone.isEmpty())
+        return;
+    m_settings.backbone = backbone;
+    QStringList args{QStringLiteral("extract"), QStringLiteral("--backbone"), backbone, QStringLiteral("--data"), m_dataset.root};
+    if (m_settings.threads > 0)
+        args << QStringLiteral("--threads") << QString::number(m_settings.threads);
+    auto *job = new ProcessJob(tr("Extract features"), xtasProgram(), args);
+    connect(job, &Job::finished, this, [this](bool ok) {
+        if (ok)
+            reloadDatasetFiles();
+    });
+    m_jobs->enqueue(job);
+}
+
+void MainWindow::reloadDatasetFiles()
+{
+    // The manifest changed on disk (new feature files): take its paths, keep every open editor.
+    Expected<Dataset> ds = Dataset::open(m_dataset.root);
+    if (!ds) {
+        m_status->setText(ds.error());
+        return;
+    }
+    m_dataset = std::move(*ds);
+    m_workspace->replaceDataset(m_dataset);
+    const QString stream = m_stream;
+    m_model->setDataset(m_dataset);
+    m_tree->expandToDepth(1);
+    for (const QString &s : m_workspace->modifiedStreams())
+        refreshStatus(s);
+    m_stream.clear();
+    selectStream(stream);
+}
+
+bool MainWindow::askAboutRunningJobs()
+{
+    const QList<Job *> running = m_jobs->unfinished();
+    if (running.isEmpty())
+        return true;
+    QStringList titles;
+    for (Job *j : running)
+        titles << j->title();
+    const auto answer = m_prompt(tr("Jobs are running"),
+                                 tr("%1 still running or queued:\n%2\n\nCancel them and quit? (A cancelled training run keeps its last epoch.)")
+                                     .arg(running.size()).arg(titles.join(QLatin1Char('\n'))),
+                                 QMessageBox::Yes | QMessageBox::No);
+    if (answer != QMessageBox::Yes)
+        return false;
+    m_jobs->cancelAll();
+    // Let children save and exit (xtas answers SIGTERM by saving), at most a few seconds.
+    QElapsedTimer waited;
+    waited.start();
+    while (!m_jobs->unfinished().isEmpty() && waited.elapsed() < 15000)
+        QApplication::processEvents(QEventLoop::AllEvents, 50);
+    return true;
+}
+
+} // namespace xtas
