@@ -19,6 +19,7 @@ add_library(xtas_core STATIC
   annotation/playbackclock.h annotation/playbackclock.cpp
   annotation/streamoverlay.h annotation/streamoverlay.cpp
   annotation/annotationworkspace.h annotation/annotationworkspace.cpp
+  annotation/reviewqueue.h annotation/reviewqueue.cpp
   jobs/job.h jobs/job.cpp
   jobs/threadjob.h jobs/threadjob.cpp
   jobs/processjob.h jobs/processjob.cpp

@@ -4,6 +4,7 @@
 #include "annotation/annotationeditor.h"
 #include "annotation/playbackclock.h"
 #include "annotation/recoverystore.h"
+#include "annotation/reviewqueue.h"
 #include "annotation/streamoverlay.h"
 #include "common/random.h"
 #include "data/labelfile.h"
@@ -208,6 +209,78 @@ private Q_SLOTS:
         const Expected<void> wrong = e.importGroundTruth(dir.filePath(QStringLiteral("short.txt")));
         QVERIFY(!wrong.ok());
         QVERIFY2(wrong.error().contains(QStringLiteral("99 frames")), qPrintable(wrong.error()));
+    }
+
+    void assignRangeOverwritesFramesAsOneSegment()
+    {
+        AnnotationEditor e(m_vocab, threeSegments(), QString());
+        QVERIFY(e.assign(20, 70, 9, Provenance::Vlm, QStringLiteral("Accept")).ok());
+        QCOMPARE(plain(e), (Segments{{0, 20, 1}, {20, 70, 9}, {70, 100, 3}}));
+        QCOMPARE(e.document().segments[1].source, Provenance::Vlm);
+        QCOMPARE(e.document().segments[0].source, Provenance::Import);
+        QVERIFY(e.assign(40, 50, 4, Provenance::Vlm, QStringLiteral("inside")).ok()); // inside one segment: split in three
+        QCOMPARE(plain(e), (Segments{{0, 20, 1}, {20, 40, 9}, {40, 50, 4}, {50, 70, 9}, {70, 100, 3}}));
+        QVERIFY(e.assign(0, 100, 2, Provenance::Human, QStringLiteral("all")).ok());
+        QCOMPARE(plain(e), (Segments{{0, 100, 2}}));
+        QVERIFY(!e.assign(90, 101, 2, Provenance::Vlm, QStringLiteral("past the end")).ok());
+        QVERIFY(!e.assign(10, 10, 2, Provenance::Vlm, QStringLiteral("empty")).ok());
+        for (int i = 0; i < 3; ++i)
+            e.undoStack()->undo();
+        QCOMPARE(plain(e), threeSegments().plainSegments());
+    }
+
+    void reviewQueueSortsByUncertaintyAndKeepsDecisions()
+    {
+        const int C = m_vocab.size();
+        StreamOverlay o;
+        o.stream = QStringLiteral("s");
+        o.prediction.assign(100, 1);
+        std::fill(o.prediction.begin() + 40, o.prediction.begin() + 50, 2); // a short segment
+        std::fill(o.prediction.begin() + 50, o.prediction.end(), 3);
+        o.confidence.assign(100, 0.9f);
+        std::fill(o.confidence.begin() + 50, o.confidence.end(), 0.3f);
+        ByteMatrix sets{C, 100, std::vector<std::uint8_t>(std::size_t(C) * 100, 0)};
+        for (int t = 0; t < 100; ++t) {
+            sets.data[std::size_t(o.prediction[std::size_t(t)]) * 100 + std::size_t(t)] = 1;
+            if (t >= 40 && t < 50) // the short one has the larger sets
+                sets.data[std::size_t(7) * 100 + std::size_t(t)] = sets.data[std::size_t(8) * 100 + std::size_t(t)] = 1;
+        }
+        o.sets = sets;
+        o.setSize.assign(100, 1.0f);
+        std::fill(o.setSize.begin() + 40, o.setSize.begin() + 50, 3.0f);
+        o.flags = flagSegments(o.prediction, o.confidence);
+        o.suggestions.push_back({{50, 100, 3}, 5, true, QStringLiteral("attach_wheel")});
+        QHash<QString, StreamOverlay> overlays{{QStringLiteral("s"), o}};
+        ReviewQueue q = ReviewQueue::build(overlays, {QStringLiteral("s"), QStringLiteral("absent")});
+        QCOMPARE(int(q.items().size()), 2);
+        QCOMPARE(q.items()[0].segment, (Segment{40, 50, 2})); // set size 3 first
+        QCOMPARE(q.items()[0].meanSetSize, 3.0);
+        QCOMPARE(int(q.items()[0].setMembers.size()), 3);
+        QCOMPARE(q.items()[1].segment, (Segment{50, 100, 3}));
+        QCOMPARE(q.items()[1].suggested, 5);
+        QCOMPARE(q.items()[1].answer, QStringLiteral("attach_wheel"));
+        QVERIFY(q.items()[1].lowConfidence);
+        QCOMPARE(q.pendingCount(), 2);
+        q.items()[1].decision = ReviewDecision::Accepted;
+        q.items()[1].finalLabel = 5;
+        QTemporaryDir dir;
+        const QString path = dir.filePath(QStringLiteral("annotations/review.json"));
+        QVERIFY(q.saveDecisions(path, m_vocab).ok());
+        ReviewQueue again = ReviewQueue::build(overlays, {QStringLiteral("s")});
+        QVERIFY(again.loadDecisions(path, m_vocab).ok());
+        QCOMPARE(again.pendingCount(), 1);
+        QCOMPARE(again.items()[1].decision, ReviewDecision::Accepted);
+        QCOMPARE(again.items()[1].finalLabel, 5);
+        // A queue over other streams keeps these decisions when it saves.
+        ReviewQueue other = ReviewQueue::build(overlays, {});
+        QVERIFY(other.loadDecisions(path, m_vocab).ok());
+        QVERIFY(other.saveDecisions(path, m_vocab).ok());
+        ReviewQueue third = ReviewQueue::build(overlays, {QStringLiteral("s")});
+        QVERIFY(third.loadDecisions(path, m_vocab).ok());
+        QCOMPARE(third.pendingCount(), 1);
+        xtas::test::writeFile(path, "{\"schema\": \"nope\"}");
+        const Expected<void> bad = third.loadDecisions(path, m_vocab);
+        QVERIFY(!bad.ok() && bad.error().contains(QStringLiteral("review.json")));
     }
 
     void recoveryFilesRoundTrip()

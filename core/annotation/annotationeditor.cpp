@@ -78,6 +78,13 @@ Expected<void> AnnotationEditor::remove(int index)
     return push(deleteSegment(document(), index, stamp()), tr("Delete segment %1").arg(index + 1));
 }
 
+Expected<void> AnnotationEditor::assign(int start, int end, int label, Provenance source, const QString &what)
+{
+    EditStamp s = stamp();
+    s.source = source;
+    return push(assignRange(document(), start, end, label, s), what);
+}
+
 Expected<void> AnnotationEditor::replace(const AnnotationDocument &doc, const QString &what)
 {
     if (doc.stream != document().stream || doc.frameCount != document().frameCount)

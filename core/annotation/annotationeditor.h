@@ -35,6 +35,8 @@ public:
     Expected<void> split(int frame);
     Expected<void> merge(int index, bool withNext);
     Expected<void> remove(int index);
+    // Frames [start, end) to `label` with provenance `source` (a VLM suggestion taken over).
+    Expected<void> assign(int start, int end, int label, Provenance source, const QString &what);
     // Replaces the whole document (an import or a recovered autosave), as one undo step.
     Expected<void> replace(const AnnotationDocument &doc, const QString &what);
 

@@ -124,4 +124,43 @@ Expected<AnnotationDocument> deleteSegment(const AnnotationDocument &doc, int in
     return checked(std::move(out));
 }
 
+Expected<AnnotationDocument> assignRange(const AnnotationDocument &doc, int start, int end, int label, const EditStamp &stamp)
+{
+    if (start < 0 || end > doc.frameCount || start >= end)
+        return makeError(QStringLiteral("%1: frames %2-%3 are not a range inside the stream (0-%4)").arg(doc.stream).arg(start).arg(end - 1).arg(doc.frameCount - 1));
+    AnnotationDocument out = doc;
+    out.segments.clear();
+    AnnotatedSegment inserted{start, end, label, stamp.source, stamp.author, stamp.time};
+    bool placed = false;
+    for (const AnnotatedSegment &s : doc.segments) {
+        if (s.end <= start || s.start >= end) { // untouched
+            if (s.start >= end && !placed) {
+                out.segments.push_back(inserted);
+                placed = true;
+            }
+            out.segments.push_back(s);
+            continue;
+        }
+        if (s.start < start) { // the part before the range keeps its label
+            AnnotatedSegment left = s;
+            left.end = start;
+            out.segments.push_back(left);
+        }
+        if (!placed) {
+            out.segments.push_back(inserted);
+            placed = true;
+        }
+        if (s.end > end) {
+            AnnotatedSegment right = s;
+            right.start = end;
+            out.segments.push_back(right);
+        }
+    }
+    if (!placed)
+        out.segments.push_back(inserted);
+    if (out.segments == doc.segments)
+        return doc;
+    return checked(std::move(out));
+}
+
 } // namespace xtas

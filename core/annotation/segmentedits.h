@@ -36,4 +36,8 @@ Expected<AnnotationDocument> mergeSegment(const AnnotationDocument &doc, int ind
 // segment). The only segment of a stream cannot be removed; it becomes unlabelled instead.
 Expected<AnnotationDocument> deleteSegment(const AnnotationDocument &doc, int index, const EditStamp &stamp);
 
+// Gives frames [start, end) the label `label` as one segment (splitting the segments it cuts,
+// dropping those it covers); the new segment carries the stamp (e.g. provenance vlm).
+Expected<AnnotationDocument> assignRange(const AnnotationDocument &doc, int start, int end, int label, const EditStamp &stamp);
+
 } // namespace xtas

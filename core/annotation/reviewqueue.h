@@ -1,0 +1,60 @@
+#pragma once
+// ReviewQueue: the flagged segments of one stream or a whole split, most uncertain first (larger
+// mean conformal set, then lower mean confidence), each with its set members, the VLM's
+// suggestion and raw answer when there is one, and the reviewer's decision. Decisions are kept
+// per dataset in annotations/review.json (atomically), so a review can stop and go on later.
+
+#include "annotation/streamoverlay.h"
+#include "common/expected.h"
+#include "vlm/acceptance.h"
+
+#include <QHash>
+#include <QJsonObject>
+#include <QStringList>
+
+#include <vector>
+
+namespace xtas {
+
+enum class ReviewDecision { Pending, Accepted, Rejected, Relabelled };
+QString reviewDecisionName(ReviewDecision d);
+
+struct ReviewItem {
+    QString stream;
+    Segment segment;              // stream frames, with the predicted label
+    double meanConfidence = 0;
+    double meanSetSize = 0;       // 0 when the stream has no sets
+    bool lowConfidence = false;
+    bool tooShort = false;
+    std::vector<std::pair<int, double>> setMembers; // label, mean probability over the segment; most probable first
+    int suggested = -1;           // the VLM's label, -1 when none (yet)
+    QString answer;               // raw VLM answer
+    bool ruleAccepted = false;    // the acceptance rule of `xtas vlm` kept it
+    ReviewDecision decision = ReviewDecision::Pending;
+    int finalLabel = -1;          // the label written into the ground truth (accept / relabel)
+
+    QString key() const; // "stream:start-end"
+};
+
+class ReviewQueue {
+public:
+    // Items for `streams` that have an overlay, sorted most uncertain first.
+    static ReviewQueue build(const QHash<QString, StreamOverlay> &overlays, const QStringList &streams);
+
+    std::vector<ReviewItem> &items() { return m_items; }
+    const std::vector<ReviewItem> &items() const { return m_items; }
+    int pendingCount() const;
+    int indexOf(const QString &key) const;
+
+    // Decisions, keyed by item: merged into the items that still exist.
+    QJsonObject decisionsJson(const Vocabulary &vocabulary) const;
+    void applyDecisions(const QJsonObject &json, const Vocabulary &vocabulary);
+    Expected<void> saveDecisions(const QString &path, const Vocabulary &vocabulary) const;
+    Expected<void> loadDecisions(const QString &path, const Vocabulary &vocabulary);
+
+private:
+    std::vector<ReviewItem> m_items;
+    QJsonObject m_other; // decisions of items not in this queue (other streams): kept on save
+};
+
+} // namespace xtas
