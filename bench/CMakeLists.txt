@@ -5,6 +5,12 @@ target_link_libraries(bench_engine PRIVATE xtas_ml)
 target_compile_definitions(bench_engine PRIVATE XTAS_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_options(bench_engine PRIVATE ${XTAS_WARNING_FLAGS})
 
+# Feature extraction: decode vs inference, matmul peak, what X3D-M costs per hour of video.
+add_executable(bench_extract bench_extract.cpp)
+target_link_libraries(bench_extract PRIVATE xtas_ml ${OpenCV_LIBS})
+target_include_directories(bench_extract PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(bench_extract PRIVATE ${XTAS_WARNING_FLAGS})
+
 
 # Data-layer benchmarks (Google Benchmark).
 find_package(benchmark QUIET)

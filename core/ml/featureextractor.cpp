@@ -18,6 +18,10 @@
 #include <mutex>
 #include <thread>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace xtas {
 
 namespace {
@@ -72,6 +76,22 @@ Expected<void> tripleField(const QJsonObject &o, const QString &key, const QStri
     for (int c = 0; c < 3; ++c)
         (*out)[std::size_t(c)] = float(values[std::size_t(c)]);
     return {};
+}
+
+// X3D's activations are tens to hundreds of MB per layer. glibc serves blocks above its mmap
+// threshold (at most 32 MB by default) with a fresh mmap and unmaps them on free, so every layer
+// of every batch page-faults its output in again: measured here, that made batch 4 take 4-5x
+// longer than with the memory kept. Keeping freed memory in the heap is process-wide, and the
+// peak stays allocated until exit: the right trade for a feature-extraction job.
+void keepLargeAllocations()
+{
+#if defined(__GLIBC__)
+    static std::once_flag once;
+    std::call_once(once, [] {
+        mallopt(M_MMAP_THRESHOLD, 1 << 30);
+        mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    });
+#endif
 }
 
 } // namespace
@@ -208,6 +228,7 @@ Expected<FeatureExtractor> FeatureExtractor::open(const QString &backbonePath, c
         return makeError(QStringLiteral("%1: the short side %2 is smaller than the crop %3").arg(backbonePath).arg(d.preprocess.shortSide).arg(d.preprocess.crop));
     d.options.crop = d.preprocess.crop;
     d.options.shortSide = d.preprocess.shortSide;
+    keepLargeAllocations();
     try {
         d.module = torch::jit::load(backbonePath.toStdString(), torch::kCPU);
         d.module.eval();
@@ -252,6 +273,9 @@ struct BatchQueue {
     std::mutex mutex;
     std::condition_variable changed;
     std::deque<ClipBatch> batches;
+    // Buffers the inference thread is done with, reused by the decoder: a fresh 77 MB buffer
+    // per batch (8 clips at 224) costs as much in page faults as decoding its frames.
+    std::vector<std::vector<float>> spare;
     bool finished = false;   // the decoder pushed its last batch
     bool stop = false;       // the consumer gave up (error or cancel)
     QString error;           // the decoder's error, if any
@@ -314,8 +338,16 @@ Expected<FloatMatrix> FeatureExtractor::extract(const QString &video, int frames
             current = ClipBatch();
         };
         const ClipAssembler::Sink sink = [&](int centre, const std::vector<const float *> &clip) {
-            if (current.centres.empty())
+            if (current.centres.empty() && current.data.empty()) {
+                {
+                    std::lock_guard<std::mutex> lock(queue.mutex);
+                    if (!queue.spare.empty()) {
+                        current.data = std::move(queue.spare.back());
+                        queue.spare.pop_back();
+                    }
+                }
                 current.data.resize(clipFloats * std::size_t(batchSize));
+            }
             float *dst = current.data.data() + clipFloats * current.centres.size();
             for (int c = 0; c < 3; ++c)
                 for (int i = 0; i < L; ++i)
@@ -379,8 +411,7 @@ Expected<FloatMatrix> FeatureExtractor::extract(const QString &video, int frames
     ExtractProgress p;
     p.total = total;
     double inferenceSeconds = 0;
-    QElapsedTimer lastReport;
-    lastReport.start();
+    bool fullBatchSeen = false;
     while (true) {
         ClipBatch batch;
         {
@@ -397,9 +428,15 @@ Expected<FloatMatrix> FeatureExtractor::extract(const QString &video, int frames
             queue.changed.notify_all();
         }
         const std::int64_t n = std::int64_t(batch.centres.size());
+        // TorchScript's profiling executor re-optimises its graph for every new input shape, which
+        // for X3D costs a few forward passes: the last, partial batch is run at the full batch
+        // size once that shape is known (the buffer always holds a full batch; extra rows are
+        // ignored).
+        const std::int64_t rows = fullBatchSeen ? std::int64_t(batchSize) : n;
+        fullBatchSeen = fullBatchSeen || n == batchSize;
         QElapsedTimer t;
         t.start();
-        const torch::Tensor input = torch::from_blob(batch.data.data(), {n, 3, L, H, W}, torch::kFloat);
+        const torch::Tensor input = torch::from_blob(batch.data.data(), {rows, 3, L, H, W}, torch::kFloat);
         auto y = d.run(input);
         inferenceSeconds += t.nsecsElapsed() * 1e-9;
         if (!y)
@@ -407,6 +444,10 @@ Expected<FloatMatrix> FeatureExtractor::extract(const QString &video, int frames
         const float *yd = y->data_ptr<float>();
         columns.insert(columns.end(), yd, yd + n * D);
         centres.insert(centres.end(), batch.centres.begin(), batch.centres.end());
+        {
+            std::lock_guard<std::mutex> lock(queue.mutex);
+            queue.spare.push_back(std::move(batch.data));
+        }
         p.clips = int(centres.size());
         p.frames = centres.back() + 1;
         p.inferenceSeconds = inferenceSeconds;
