@@ -47,3 +47,5 @@ target_compile_definitions(test_workbench PRIVATE XTAS_WORKBENCH_BIN="$<TARGET_F
 add_dependencies(test_workbench xtas-workbench)
 xtas_add_test(test_jobs SOURCES test_jobs.cpp LIBS xtas_core)
 add_dependencies(test_jobs xtas)
+xtas_add_test(test_modelloop SOURCES test_modelloop.cpp LIBS xtas_ui)
+add_dependencies(test_modelloop xtas)

@@ -1,11 +1,12 @@
 # xtas_ui: Qt Widgets on top of the core (xtas_core, and xtas_ml's plain-C++ API for inference
 # jobs). No ML or file-format work here.
 add_library(xtas_ui STATIC
-  mainwindow.h mainwindow.cpp mainwindow_editing.cpp mainwindow_jobs.cpp
+  mainwindow.h mainwindow.cpp mainwindow_editing.cpp mainwindow_jobs.cpp mainwindow_review.cpp
   jobspanel.h jobspanel.cpp
   trainingcurves.h trainingcurves.cpp
   finetunedialog.h finetunedialog.cpp
   settingsdialog.h settingsdialog.cpp
+  reviewpanel.h reviewpanel.cpp
   timelinewidget.h timelinewidget.cpp
   videopanel.h videopanel.cpp
   labelpalette.h labelpalette.cpp

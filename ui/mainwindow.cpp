@@ -3,8 +3,10 @@
 #include "annotation/playbackclock.h"
 #include "datasettreemodel.h"
 #include "inspectorpanel.h"
+#include "labelpalette.h"
 #include "jobs/jobqueue.h"
 #include "playbackcontroller.h"
+#include "reviewpanel.h"
 #include "timelinewidget.h"
 #include "videopanel.h"
 
@@ -21,6 +23,7 @@
 #include <QSplitter>
 #include <QSettings>
 #include <QStatusBar>
+#include <QTabWidget>
 #include <QTextBrowser>
 #include <QTimer>
 #include <QToolButton>
@@ -86,11 +89,16 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     centreLayout->addWidget(m_player, 1);
     centreLayout->addWidget(m_timeline);
     m_inspector = new InspectorPanel;
+    m_reviewPanel = new ReviewPanel;
+    auto *side = new QTabWidget;
+    side->setObjectName(QStringLiteral("sideTabs"));
+    side->addTab(m_inspector, tr("Inspector"));
+    side->addTab(m_reviewPanel, tr("Review"));
 
     auto *main = new QSplitter;
     main->addWidget(left);
     main->addWidget(centre);
-    main->addWidget(m_inspector);
+    main->addWidget(side);
     main->setStretchFactor(0, 0);
     main->setStretchFactor(1, 1);
     main->setStretchFactor(2, 0);
@@ -153,6 +161,18 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
         play->setText(playing ? tr("Pause") : tr("Play"));
         play->setIconText(play->text());
     });
+    connect(m_reviewPanel, &ReviewPanel::itemSelected, this, &MainWindow::selectReviewItem);
+    connect(m_reviewPanel, &ReviewPanel::acceptRequested, this, &MainWindow::acceptSuggestion);
+    connect(m_reviewPanel, &ReviewPanel::rejectRequested, this, &MainWindow::rejectSuggestion);
+    connect(m_reviewPanel, &ReviewPanel::relabelRequested, this, [this](int index) {
+        const ReviewItem &item = m_review.items()[std::size_t(index)];
+        LabelPalette palette(m_dataset.vocabulary, item.suggested >= 0 ? item.suggested : item.segment.label, this);
+        if (palette.exec() == QDialog::Accepted && palette.chosenLabel() >= 0)
+            relabelReviewItem(index, palette.chosenLabel());
+    });
+    connect(m_reviewPanel, &ReviewPanel::askVlmRequested, this, [this](int index) { askVlm(m_review.items()[std::size_t(index)].stream); });
+    connect(m_reviewPanel, &ReviewPanel::acceptAllRequested, this, &MainWindow::acceptAll);
+    connect(m_reviewPanel, &ReviewPanel::scopeChanged, this, &MainWindow::rebuildReview);
     connect(m_speed, &QComboBox::activated, this, [this](int index) { setSpeed(m_speed->itemData(index).toInt()); });
     connect(m_workspace, &AnnotationWorkspace::modifiedChanged, this, [this](const QString &stream, bool) {
         refreshStatus(stream);
@@ -482,6 +502,7 @@ void MainWindow::rebuildTracks()
         }
     }
     m_timeline->setTracks(std::move(tracks));
+    rebuildReview();
 }
 
 int MainWindow::currentSegment() const

@@ -8,6 +8,7 @@
 // open; unsaved changes are asked about before they could be lost.
 
 #include "annotation/annotationworkspace.h"
+#include "annotation/reviewqueue.h"
 #include "annotation/streamoverlay.h"
 #include "app/workbenchsettings.h"
 #include "data/dataset.h"
@@ -34,6 +35,7 @@ class JobQueue;
 class JobsPanel;
 class InspectorPanel;
 class PlaybackController;
+class ReviewPanel;
 class TimelineWidget;
 class VideoPanel;
 
@@ -74,6 +76,17 @@ public:
     Job *startTraining(const QStringList &arguments, const QString &outBundle);
     JobQueue *jobs() const { return m_jobs; }
     JobsPanel *jobsPanel() const { return m_jobsPanel; }
+    ReviewPanel *reviewPanel() const { return m_reviewPanel; }
+    const ReviewQueue &reviewQueue() const { return m_review; }
+    // The review gestures (the panel's keys call these); each is one undo step on the stream.
+    bool acceptSuggestion(int index);
+    bool rejectSuggestion(int index);
+    bool relabelReviewItem(int index, int label);
+    // Accepts every pending suggestion the rule keeps; asks first with the Edit change.
+    int acceptAll(AcceptRule rule);
+    // Asks the configured VLM about the flagged segments of `stream` (a background job).
+    Job *askVlm(const QString &stream);
+    QString reviewPath() const;
     // The xtas program the jobs run: $XTAS_CLI, else next to this program, else on PATH.
     static QString xtasProgram();
     const WorkbenchSettings &settings() const { return m_settings; }
@@ -120,6 +133,10 @@ private:
     void openExtractDialog();
     void reloadDatasetFiles();
     bool askAboutRunningJobs();
+    void rebuildReview();
+    void selectReviewItem(int index);
+    void setReviewDecision(const QString &key, ReviewDecision decision, int label);
+    bool pushReviewStep(int index, std::optional<int> label, Provenance source, ReviewDecision decision, const QString &text);
 
     // Editing and navigation gestures (the actions call these).
     void relabelCurrent(int label);
@@ -169,6 +186,8 @@ private:
     JobQueue *m_jobs = nullptr;
     JobsPanel *m_jobsPanel = nullptr;
     QMenu *m_splitMenu = nullptr;
+    ReviewQueue m_review;
+    ReviewPanel *m_reviewPanel = nullptr;
 };
 
 } // namespace xtas

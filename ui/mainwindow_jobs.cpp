@@ -16,7 +16,6 @@
 #include <QAction>
 #include <QApplication>
 #include <QDir>
-#include <QDockWidget>
 #include <QElapsedTimer>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -24,6 +23,8 @@
 #include <QMenuBar>
 #include <QSettings>
 #include <QStatusBar>
+#include <QTabWidget>
+#include <QThread>
 #include <QTimer>
 #include <QTreeView>
 
@@ -39,12 +40,14 @@ QString MainWindow::xtasProgram()
 
 void MainWindow::createModelActions()
 {
+    // The jobs live in the side tabs beside the inspector and the review queue.
     m_jobsPanel = new JobsPanel(m_jobs);
-    auto *dock = new QDockWidget(tr("Jobs"), this);
-    dock->setObjectName(QStringLiteral("jobsDock"));
-    dock->setWidget(m_jobsPanel);
-    addDockWidget(Qt::RightDockWidgetArea, dock);
-    dock->hide();
+    auto *side = findChild<QTabWidget *>(QStringLiteral("sideTabs"));
+    const int jobsTab = side->addTab(m_jobsPanel, tr("Jobs"));
+    const auto updateJobsTab = [this, side, jobsTab] {
+        const int running = int(m_jobs->unfinished().size());
+        side->setTabText(jobsTab, running > 0 ? tr("Jobs (%1)").arg(running) : tr("Jobs"));
+    };
 
     QMenu *model = menuBar()->addMenu(tr("&Model"));
     menuBar()->insertMenu(menuBar()->actions().value(menuBar()->actions().size() - 2), model); // before View/Help
@@ -70,13 +73,14 @@ void MainWindow::createModelActions()
         ->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_T));
     named(model->addAction(tr("&Extract Features..."), this, &MainWindow::openExtractDialog), QStringLiteral("extractFeatures"));
     model->addSeparator();
-    named(model->addAction(tr("Show &Jobs"), this, [dock] { dock->setVisible(!dock->isVisible()); }), QStringLiteral("showJobs"))
+    named(model->addAction(tr("Show &Jobs"), this, [side, jobsTab] { side->setCurrentIndex(jobsTab); }), QStringLiteral("showJobs"))
         ->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_J));
     named(model->addAction(tr("&Settings..."), this, &MainWindow::openSettingsDialog), QStringLiteral("settings"))
         ->setShortcut(QKeySequence::Preferences);
 
-    connect(m_jobs, &JobQueue::jobAdded, this, [dock] { dock->show(); });
-    connect(m_jobs, &JobQueue::jobFinished, this, [this](Job *job, bool ok) {
+    connect(m_jobs, &JobQueue::jobAdded, this, updateJobsTab);
+    connect(m_jobs, &JobQueue::jobFinished, this, [this, updateJobsTab](Job *job, bool ok) {
+        updateJobsTab();
         if (!ok && job->state() == Job::State::Failed)
             m_status->setText(tr("%1 failed: %2").arg(job->title(), job->error()));
         else
@@ -136,7 +140,8 @@ namespace {
 QString predictOverlays(const Dataset &dataset, const QString &bundle, const QStringList &streams, int threads, const JobContext *context,
                         std::vector<StreamOverlay> *out)
 {
-    setTorchThreads(threads);
+    // In the workbench one core stays with the GUI thread unless the user asked for all.
+    setTorchThreads(threads > 0 ? threads : std::max(1, QThread::idealThreadCount() - 1));
     Expected<OverlayPredictor> predictor = OverlayPredictor::load(bundle, dataset.vocabulary);
     if (!predictor)
         return predictor.error();

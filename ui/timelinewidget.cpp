@@ -254,8 +254,9 @@ void TimelineWidget::paintRuler(QPainter &p)
     p.fillRect(r, palette().color(QPalette::AlternateBase));
     p.setPen(palette().color(QPalette::WindowText));
     p.drawText(QRect(6, 0, kNameWidth - 10, kRulerHeight), Qt::AlignVCenter, tr("frame %1").arg(m_playhead));
-    // A tick step of 1, 2 or 5 x 10^k frames, at least 80 px apart.
-    const double minStep = 80 * m_fpp;
+    // A tick step of 1, 2 or 5 x 10^k frames, far enough apart for its "frame  time" label.
+    const int labelWidth = p.fontMetrics().horizontalAdvance(QStringLiteral("%1  %2").arg(m_length).arg(formatFrameTime(m_length, m_fps))) + 16;
+    const double minStep = std::max(80, labelWidth) * m_fpp;
     double step = 1;
     while (step < minStep)
         step *= (QString::number(step).startsWith(QLatin1Char('2')) ? 2.5 : 2.0);

@@ -8,17 +8,29 @@ namespace {
 
 class DocumentCommand : public QUndoCommand {
 public:
-    DocumentCommand(AnnotationEditor *editor, AnnotationDocument before, AnnotationDocument after, const QString &text)
-        : QUndoCommand(text), m_editor(editor), m_before(std::move(before)), m_after(std::move(after))
+    DocumentCommand(AnnotationEditor *editor, AnnotationDocument before, AnnotationDocument after, const QString &text,
+                    AnnotationEditor::SideEffect effect = {})
+        : QUndoCommand(text), m_editor(editor), m_before(std::move(before)), m_after(std::move(after)), m_effect(std::move(effect))
     {
     }
-    void redo() override { m_editor->applyDocument(m_after); }
-    void undo() override { m_editor->applyDocument(m_before); }
+    void redo() override
+    {
+        m_editor->applyDocument(m_after);
+        if (m_effect)
+            m_effect(true);
+    }
+    void undo() override
+    {
+        m_editor->applyDocument(m_before);
+        if (m_effect)
+            m_effect(false);
+    }
 
 private:
     AnnotationEditor *m_editor;
     AnnotationDocument m_before;
     AnnotationDocument m_after;
+    AnnotationEditor::SideEffect m_effect;
 };
 
 } // namespace
@@ -83,6 +95,15 @@ Expected<void> AnnotationEditor::assign(int start, int end, int label, Provenanc
     EditStamp s = stamp();
     s.source = source;
     return push(assignRange(document(), start, end, label, s), what);
+}
+
+Expected<void> AnnotationEditor::pushStep(std::optional<AnnotationDocument> next, const QString &text, SideEffect effect)
+{
+    AnnotationDocument after = next ? std::move(*next) : document();
+    if (const QString bad = after.checkConsistency(); !bad.isEmpty() || after.frameCount != document().frameCount)
+        return makeError(tr("%1: the segments do not tile the stream: %2").arg(text, bad));
+    m_undo->push(new DocumentCommand(this, document(), std::move(after), text, std::move(effect)));
+    return {};
 }
 
 Expected<void> AnnotationEditor::replace(const AnnotationDocument &doc, const QString &what)

@@ -10,6 +10,9 @@
 #include <QObject>
 #include <QUndoStack>
 
+#include <functional>
+#include <optional>
+
 namespace xtas {
 
 class AnnotationEditor : public QObject {
@@ -37,6 +40,13 @@ public:
     Expected<void> remove(int index);
     // Frames [start, end) to `label` with provenance `source` (a VLM suggestion taken over).
     Expected<void> assign(int start, int end, int label, Provenance source, const QString &what);
+
+    // Something that belongs to an undo step besides the document (a review decision): called
+    // with true when the step is done or redone, false when it is undone.
+    using SideEffect = std::function<void(bool done)>;
+    // `next` (or, with no document, the current one unchanged) as one undo step with `effect`;
+    // unlike the edits above it is pushed even when the document does not change.
+    Expected<void> pushStep(std::optional<AnnotationDocument> next, const QString &text, SideEffect effect);
     // Replaces the whole document (an import or a recovered autosave), as one undo step.
     Expected<void> replace(const AnnotationDocument &doc, const QString &what);
 

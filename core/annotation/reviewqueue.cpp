@@ -90,6 +90,23 @@ int ReviewQueue::indexOf(const QString &key) const
     return -1;
 }
 
+void ReviewQueue::setDecision(const QString &key, ReviewDecision decision, int finalLabel, const Vocabulary &vocabulary)
+{
+    if (const int i = indexOf(key); i >= 0) {
+        m_items[std::size_t(i)].decision = decision;
+        m_items[std::size_t(i)].finalLabel = decision == ReviewDecision::Pending ? -1 : finalLabel;
+        return;
+    }
+    if (decision == ReviewDecision::Pending) {
+        m_other.remove(key);
+        return;
+    }
+    QJsonObject o{{QStringLiteral("decision"), reviewDecisionName(decision)}};
+    if (finalLabel >= 0)
+        o.insert(QStringLiteral("label"), vocabulary.name(finalLabel));
+    m_other.insert(key, o);
+}
+
 QJsonObject ReviewQueue::decisionsJson(const Vocabulary &vocabulary) const
 {
     QJsonObject decisions = m_other;

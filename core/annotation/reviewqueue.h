@@ -45,6 +45,8 @@ public:
     const std::vector<ReviewItem> &items() const { return m_items; }
     int pendingCount() const;
     int indexOf(const QString &key) const;
+    // Sets the decision of item `key`, whether it is in this queue or only in the loaded file.
+    void setDecision(const QString &key, ReviewDecision decision, int finalLabel, const Vocabulary &vocabulary);
 
     // Decisions, keyed by item: merged into the items that still exist.
     QJsonObject decisionsJson(const Vocabulary &vocabulary) const;

@@ -1,0 +1,368 @@
+// The model in the loop, driven through the workbench: inference jobs on the sample's bundled
+// model become tracks without blocking the GUI; the review queue's accept / reject / relabel are
+// undo steps that write the ground truth (provenance vlm) and persist; accept-all shows the Edit
+// change; the VLM is asked in the background; fine-tuning runs the real `xtas train` child.
+#include "finetunedialog.h"
+#include "jobs/jobqueue.h"
+#include "jobs/processjob.h"
+#include "jobspanel.h"
+#include "mainwindow.h"
+#include "reviewpanel.h"
+#include "settingsdialog.h"
+#include "testutil.h"
+#include "timelinewidget.h"
+#include "trainingcurves.h"
+#include "inspectorpanel.h"
+#include "videopanel.h"
+
+#include <QComboBox>
+#include <QElapsedTimer>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QPlainTextEdit>
+#include <QSpinBox>
+#include <QTabWidget>
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace xtas;
+
+namespace {
+
+bool copyTree(const QString &from, const QString &to)
+{
+    QDir().mkpath(to);
+    for (const QFileInfo &fi : QDir(from).entryInfoList(QDir::Files | QDir::Dirs | QDir::NoDotAndDotDot)) {
+        const QString target = QDir(to).filePath(fi.fileName());
+        if (fi.isDir() ? !copyTree(fi.filePath(), target) : !QFile::copy(fi.filePath(), target))
+            return false;
+    }
+    return true;
+}
+
+qint64 longestStallUntil(const std::function<bool()> &done, int timeoutMs)
+{
+    QElapsedTimer total, since;
+    total.start();
+    since.start();
+    qint64 worst = 0;
+    QTimer tick;
+    QObject::connect(&tick, &QTimer::timeout, [&] { worst = std::max(worst, since.restart()); });
+    tick.start(5);
+    while (!done() && total.elapsed() < timeoutMs)
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+    return worst;
+}
+
+} // namespace
+
+class TestModelLoop : public QObject {
+    Q_OBJECT
+private:
+    QTemporaryDir m_dir;
+    QString m_sample;
+    QMessageBox::StandardButton m_answer = QMessageBox::Yes;
+    QString m_asked;
+
+    std::unique_ptr<MainWindow> openWindow(const QString &stream = QStringLiteral("robot_001_left"))
+    {
+        auto w = std::make_unique<MainWindow>(QString(), nullptr, RecoveryStore(m_dir.filePath(QStringLiteral("recovery"))));
+        w->setPrompt([this](const QString &, const QString &text, QMessageBox::StandardButtons) {
+            m_asked = text;
+            return m_answer;
+        });
+        QString error;
+        if (!w->openDataset(m_sample, &error, true))
+            qWarning("%s", qPrintable(error));
+        w->selectStream(stream);
+        w->show();
+        return w;
+    }
+
+    // Inference on the selected stream with the bundled model, waited for.
+    static void infer(MainWindow &w, const QStringList &streams)
+    {
+        Job *job = w.runInference(streams);
+        QVERIFY(job);
+        QTRY_VERIFY_WITH_TIMEOUT(job->isFinished(), 60000);
+        QVERIFY2(job->state() == Job::State::Succeeded, qPrintable(job->error()));
+    }
+
+private Q_SLOTS:
+    void initTestCase()
+    {
+        QStandardPaths::setTestModeEnabled(true);
+        qputenv("XTAS_CLI", XTAS_BIN);
+        m_sample = m_dir.filePath(QStringLiteral("sample"));
+        QVERIFY(copyTree(QStringLiteral(XTAS_SOURCE_DIR "/samples/toycar"), m_sample));
+    }
+
+    void init()
+    {
+        QDir(QDir(m_sample).filePath(QStringLiteral("annotations"))).removeRecursively();
+        m_answer = QMessageBox::Yes;
+        m_asked.clear();
+    }
+
+    void inferenceRunsInTheBackgroundAndBecomesTracks()
+    {
+        auto w = openWindow();
+        QVERIFY(w->modelBundle().endsWith(QStringLiteral("models/toycar-small"))); // the dataset's own model
+        Job *job = w->runInference(w->currentDemonstrationStreams());
+        QVERIFY(job);
+        const qint64 stall = longestStallUntil([job] { return job->isFinished(); }, 60000);
+        QCOMPARE(job->state(), Job::State::Succeeded);
+        qInfo("longest GUI-thread stall during inference on a demonstration: %lld ms", stall);
+        QVERIFY(stall < 250);
+        QStringList names;
+        for (const TimelineTrack &t : w->timeline()->tracks())
+            names << t.name;
+        QCOMPARE(names, (QStringList{QStringLiteral("Prediction (left)"), QStringLiteral("Prediction (right)"), QStringLiteral("Confidence"),
+                                     QStringLiteral("Set size"), QStringLiteral("Flagged")}));
+        w->seek(300);
+        QVERIFY2(w->inspector()->summaryText().contains(QStringLiteral("prediction set")), qPrintable(w->inspector()->summaryText()));
+        QVERIFY(!w->reviewQueue().items().empty());
+        // Cancelling a queued / running inference leaves the GUI responsive and keeps what finished.
+        QStringList all;
+        for (const StreamRef ref : w->dataset().allStreams())
+            all << w->dataset().stream(ref).name;
+        Job *many = w->runInference(all);
+        many->cancel();
+        const qint64 cancelStall = longestStallUntil([many] { return many->isFinished(); }, 60000);
+        QCOMPARE(many->state(), Job::State::Cancelled);
+        QVERIFY(cancelStall < 250);
+    }
+
+    void reviewAcceptRejectRelabelAreUndoable()
+    {
+        auto w = openWindow();
+        infer(*w, {QStringLiteral("robot_001_left")});
+        ReviewPanel *panel = w->reviewPanel();
+        const int n = int(w->reviewQueue().items().size());
+        QVERIFY(n >= 3);
+        QCOMPARE(panel->list()->count(), n);
+        // Most uncertain first.
+        for (int i = 1; i < n; ++i)
+            QVERIFY(w->reviewQueue().items()[std::size_t(i - 1)].meanSetSize >= w->reviewQueue().items()[std::size_t(i)].meanSetSize);
+        // Suggestions as `xtas vlm` writes them, for the first two items.
+        const Vocabulary &v = w->dataset().vocabulary;
+        QJsonArray suggestions;
+        for (int i = 0; i < 2; ++i) {
+            const ReviewItem &item = w->reviewQueue().items()[std::size_t(i)];
+            suggestions.append(QJsonObject{{QStringLiteral("start"), item.segment.start}, {QStringLiteral("end"), item.segment.end},
+                                           {QStringLiteral("current"), v.name(item.segment.label)},
+                                           {QStringLiteral("suggested"), v.name((item.segment.label + 1) % v.size())},
+                                           {QStringLiteral("accepted"), false}, {QStringLiteral("answer"), QStringLiteral("I see: %1").arg(i)}});
+        }
+        const QString file = m_dir.filePath(QStringLiteral("suggestions.json"));
+        xtas::test::writeFile(file, QJsonDocument(QJsonObject{{QStringLiteral("streams"), QJsonArray{QJsonObject{
+                                        {QStringLiteral("stream"), QStringLiteral("robot_001_left")}, {QStringLiteral("suggestions"), suggestions}}}}}).toJson());
+        QString error;
+        QVERIFY2(w->loadSuggestions(file, &error, true), qPrintable(error));
+        const ReviewItem first = w->reviewQueue().items()[0];
+        QCOMPARE(first.suggested, (first.segment.label + 1) % v.size());
+        panel->setCurrentIndex(0);
+        QVERIFY(panel->detailsText().contains(QStringLiteral("VLM suggests")));
+        QCOMPARE(panel->answerText(), QStringLiteral("I see: 0"));
+        QVERIFY(!panel->thumbnail(1)->image().isNull()); // the flagged frame from the real video
+
+        // Accept from the keyboard: the ground truth takes the suggestion, provenance vlm.
+        AnnotationEditor *e = w->currentEditor();
+        const FrameLabels before = e->document().labels();
+        w->findChild<QTabWidget *>(QStringLiteral("sideTabs"))->setCurrentIndex(1); // the Review tab
+        w->activateWindow();
+        panel->list()->setFocus();
+        QVERIFY(QTest::qWaitForWindowActive(w.get()));
+        QTest::keyClick(panel->list(), Qt::Key_A);
+        QCOMPARE(w->reviewQueue().items()[0].decision, ReviewDecision::Accepted);
+        const int seg = segmentAt(e->document().plainSegments(), first.segment.start);
+        QCOMPARE(e->document().segments[std::size_t(seg)].start, first.segment.start);
+        QCOMPARE(e->document().segments[std::size_t(seg)].end, first.segment.end);
+        QCOMPARE(e->document().segments[std::size_t(seg)].label, first.suggested);
+        QCOMPARE(e->document().segments[std::size_t(seg)].source, Provenance::Vlm);
+        QCOMPARE(panel->currentIndex(), 1); // on to the next pending item
+        const QByteArray saved = xtas::test::readFile(w->reviewPath());
+        QVERIFY2(saved.contains(first.key().toUtf8()) && saved.contains("accepted"), saved.constData());
+        // Undo restores the frames and the decision.
+        w->action(QStringLiteral("undo"))->trigger();
+        QCOMPARE(e->document().labels(), before);
+        QCOMPARE(w->reviewQueue().items()[0].decision, ReviewDecision::Pending);
+        QVERIFY(!xtas::test::readFile(w->reviewPath()).contains(first.key().toUtf8()));
+        w->action(QStringLiteral("redo"))->trigger();
+        QCOMPARE(w->reviewQueue().items()[0].decision, ReviewDecision::Accepted);
+        // Reject: no frames change; undoable too.
+        const FrameLabels accepted = e->document().labels();
+        QVERIFY(w->rejectSuggestion(1));
+        QCOMPARE(w->reviewQueue().items()[1].decision, ReviewDecision::Rejected);
+        QCOMPARE(e->document().labels(), accepted);
+        w->action(QStringLiteral("undo"))->trigger();
+        QCOMPARE(w->reviewQueue().items()[1].decision, ReviewDecision::Pending);
+        // An item without a suggestion cannot be accepted, but can be relabelled by hand.
+        QVERIFY(!w->acceptSuggestion(2));
+        QVERIFY(w->relabelReviewItem(2, 4));
+        QCOMPARE(w->reviewQueue().items()[2].decision, ReviewDecision::Relabelled);
+        const ReviewItem third = w->reviewQueue().items()[2];
+        QCOMPARE(e->document().labels()[std::size_t(third.segment.start)], 4);
+        QCOMPARE(e->document().segments[std::size_t(segmentAt(e->document().plainSegments(), third.segment.start))].source, Provenance::Human);
+        // Progress is kept with the dataset: a new window shows the same decisions.
+        m_answer = QMessageBox::Discard;
+        w.reset();
+        auto again = openWindow();
+        infer(*again, {QStringLiteral("robot_001_left")});
+        QCOMPARE(again->reviewQueue().items()[0].decision, ReviewDecision::Accepted);
+        QCOMPARE(again->reviewQueue().items()[2].decision, ReviewDecision::Relabelled);
+        QCOMPARE(again->reviewQueue().pendingCount(), n - 2);
+        if (!qEnvironmentVariableIsEmpty("XTAS_SHOT_DIR")) {
+            again->findChild<QTabWidget *>(QStringLiteral("sideTabs"))->setCurrentIndex(1);
+            again->resize(1600, 900);
+            QApplication::processEvents();
+            again->grab().save(QDir(qEnvironmentVariable("XTAS_SHOT_DIR")).filePath(QStringLiteral("review.png")));
+        }
+        m_answer = QMessageBox::Discard;
+    }
+
+    void acceptAllShowsTheEditChangeAndIsOneStepPerStream()
+    {
+        auto w = openWindow();
+        infer(*w, {QStringLiteral("robot_001_left")});
+        const Vocabulary &v = w->dataset().vocabulary;
+        // Suggest the ground truth's own label for every flagged segment: edit-safe keeps them.
+        auto truth = w->dataset().loadLabels(w->dataset().find(QStringLiteral("robot_001_left")));
+        QVERIFY(truth.ok());
+        QJsonArray list;
+        for (const ReviewItem &item : w->reviewQueue().items())
+            list.append(QJsonObject{{QStringLiteral("start"), item.segment.start}, {QStringLiteral("end"), item.segment.end},
+                                    {QStringLiteral("current"), v.name(item.segment.label)},
+                                    {QStringLiteral("suggested"), v.name((*truth)[std::size_t((item.segment.start + item.segment.end) / 2)])},
+                                    {QStringLiteral("accepted"), false}, {QStringLiteral("answer"), QString()}});
+        const QString file = m_dir.filePath(QStringLiteral("all.json"));
+        xtas::test::writeFile(file, QJsonDocument(QJsonObject{{QStringLiteral("streams"), QJsonArray{QJsonObject{
+                                        {QStringLiteral("stream"), QStringLiteral("robot_001_left")}, {QStringLiteral("suggestions"), list}}}}}).toJson());
+        QVERIFY(w->loadSuggestions(file, nullptr, true));
+        const int steps = w->currentEditor()->undoStack()->count();
+        m_answer = QMessageBox::Yes;
+        const int kept = w->acceptAll(AcceptRule::EditSafe);
+        QVERIFY2(m_asked.contains(QStringLiteral("Edit of the prediction")), qPrintable(m_asked));
+        QVERIFY(kept > 0);
+        QCOMPARE(w->currentEditor()->undoStack()->count(), steps + 1);
+        QCOMPARE(w->reviewQueue().pendingCount(), int(w->reviewQueue().items().size()) - kept);
+        w->action(QStringLiteral("undo"))->trigger();
+        QCOMPARE(w->reviewQueue().pendingCount(), int(w->reviewQueue().items().size()));
+        m_answer = QMessageBox::No; // declined: nothing happens
+        QCOMPARE(w->acceptAll(AcceptRule::SetSafe), 0);
+        QCOMPARE(w->currentEditor()->undoStack()->index(), steps);
+        m_answer = QMessageBox::Discard;
+    }
+
+    void asksTheVlmInTheBackground()
+    {
+        auto w = openWindow();
+        infer(*w, {QStringLiteral("robot_001_left")});
+        WorkbenchSettings s = w->settings();
+        s.vlm.endpoint = QString();
+        w->applySettings(s);
+        QVERIFY(!w->askVlm(QStringLiteral("robot_001_left"))); // no endpoint: says so
+        s.vlm.endpoint = QStringLiteral("simulate:accuracy=1,seed=3");
+        w->applySettings(s);
+        Job *job = w->askVlm(QStringLiteral("robot_001_left"));
+        QVERIFY(job);
+        QTRY_VERIFY_WITH_TIMEOUT(job->isFinished(), 60000);
+        QVERIFY2(job->state() == Job::State::Succeeded, qPrintable(job->error()));
+        // A perfect simulated VLM: every answer it gives is the ground truth of the segment.
+        auto truth = w->dataset().loadLabels(w->dataset().find(QStringLiteral("robot_001_left")));
+        QVERIFY(truth.ok());
+        int suggested = 0;
+        for (const ReviewItem &item : w->reviewQueue().items()) {
+            if (item.suggested < 0)
+                continue;
+            ++suggested;
+            const int middle = (item.segment.start + item.segment.end) / 2;
+            QCOMPARE(item.suggested, (*truth)[std::size_t(middle)]);
+        }
+        QVERIFY(suggested > 0);
+        QStringList names;
+        for (const TimelineTrack &t : w->timeline()->tracks())
+            names << t.name;
+        QVERIFY(names.contains(QStringLiteral("VLM suggestions")));
+        m_answer = QMessageBox::Discard;
+    }
+
+    void fineTuningRunsXtasTrainAndOffersTheBundle()
+    {
+        auto w = openWindow();
+        FineTuneDialog dialog(w->dataset(), w->modelBundle(), 1);
+        QCOMPARE(dialog.splitBox()->currentText(), QStringLiteral("robot_train"));
+        dialog.epochsBox()->setValue(2);
+        const QString out = m_dir.filePath(QStringLiteral("ft"));
+        dialog.outputEdit()->setText(out);
+        QCOMPARE(dialog.validate(), QString());
+        const QStringList args = dialog.arguments();
+        QVERIFY(args.contains(QStringLiteral("--init")) && args.contains(w->modelBundle()));
+        QCOMPARE(args.mid(args.indexOf(QStringLiteral("--epochs")), 2), (QStringList{QStringLiteral("--epochs"), QStringLiteral("2")}));
+        m_answer = QMessageBox::Yes; // "use the new bundle?"
+        Job *job = w->startTraining(args, out);
+        const qint64 stall = longestStallUntil([job] { return job->isFinished(); }, 180000);
+        QVERIFY2(job->state() == Job::State::Succeeded, qPrintable(job->log().join(QLatin1Char('\n'))));
+        qInfo("longest GUI-thread stall during fine-tuning: %lld ms", stall);
+        QCOMPARE(int(qobject_cast<TrainJob *>(job)->history().size()), 2);
+        QCOMPARE(w->modelBundle(), out);
+        w->jobsPanel()->select(job);
+        QCOMPARE(w->jobsPanel()->curves()->pointCount(), 2);
+        QVERIFY(w->jobsPanel()->logView()->toPlainText().contains(QStringLiteral("epoch 2/2")));
+        QVERIFY(dialog.validate().isEmpty() == false); // the output now holds a model: refused
+        // A job that fails shows its error.
+        Job *bad = w->startTraining({QStringLiteral("train"), QStringLiteral("--data"), m_sample, QStringLiteral("--split"), QStringLiteral("nope"),
+                                     QStringLiteral("--out"), m_dir.filePath(QStringLiteral("bad"))}, m_dir.filePath(QStringLiteral("bad")));
+        QTRY_VERIFY_WITH_TIMEOUT(bad->isFinished(), 60000);
+        QCOMPARE(bad->state(), Job::State::Failed);
+        QVERIFY2(bad->error().contains(QStringLiteral("nope")), qPrintable(bad->error()));
+    }
+
+    void closingAsksAboutRunningJobs()
+    {
+        auto w = openWindow();
+        Job *job = w->startTraining({QStringLiteral("train"), QStringLiteral("--data"), m_sample, QStringLiteral("--domain"), QStringLiteral("robot"),
+                                     QStringLiteral("--split"), QStringLiteral("train"), QStringLiteral("--epochs"), QStringLiteral("100000"),
+                                     QStringLiteral("--stages"), QStringLiteral("1"), QStringLiteral("--layers"), QStringLiteral("2"),
+                                     QStringLiteral("--threads"), QStringLiteral("1"), QStringLiteral("--out"), m_dir.filePath(QStringLiteral("long"))},
+                                    m_dir.filePath(QStringLiteral("long")));
+        QTRY_VERIFY_WITH_TIMEOUT(!qobject_cast<TrainJob *>(job)->history().empty(), 60000);
+        m_answer = QMessageBox::No;
+        QVERIFY(!w->close());
+        QVERIFY(m_asked.contains(job->title()));
+        QCOMPARE(job->state(), Job::State::Running);
+        m_answer = QMessageBox::Yes;
+        QVERIFY(w->close());
+        QCOMPARE(job->state(), Job::State::Cancelled);
+    }
+
+    void settingsDialogEditsEverySetting()
+    {
+        WorkbenchSettings s;
+        s.vlm.endpoint = QStringLiteral("http://a/v1");
+        s.language = QStringLiteral("de");
+        s.autosaveSeconds = 30;
+        SettingsDialog dialog(s);
+        QCOMPARE(dialog.settings().vlm.endpoint, s.vlm.endpoint);
+        QVERIFY(dialog.settings() == s);
+        dialog.endpointEdit()->setText(QStringLiteral(" http://b/v1 "));
+        dialog.languageBox()->setCurrentIndex(dialog.languageBox()->findData(QStringLiteral("zh_CN")));
+        dialog.autosaveBox()->setValue(0);
+        const WorkbenchSettings edited = dialog.settings();
+        QCOMPARE(edited.vlm.endpoint, QStringLiteral("http://b/v1"));
+        QCOMPARE(edited.language, QStringLiteral("zh_CN"));
+        QCOMPARE(edited.autosaveSeconds, 0);
+        auto w = openWindow();
+        w->applySettings(edited);
+        QCOMPARE(w->settings().autosaveSeconds, 0);
+        s.autosaveSeconds = 20;
+        w->applySettings(s);
+        QCOMPARE(w->autosaveInterval(), 20000);
+    }
+};
+
+QTEST_MAIN(TestModelLoop)
+#include "test_modelloop.moc"

@@ -1,0 +1,235 @@
+#include "reviewpanel.h"
+
+#include "videopanel.h"
+
+#include <QAction>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QListWidget>
+#include <QPlainTextEdit>
+#include <QPushButton>
+#include <QTextDocument>
+#include <QVBoxLayout>
+
+namespace xtas {
+
+ReviewPanel::ReviewPanel(QWidget *parent)
+    : QWidget(parent), m_split(new QCheckBox(tr("Whole split"))), m_progress(new QLabel), m_list(new QListWidget), m_details(new QLabel),
+      m_answer(new QPlainTextEdit), m_rule(new QComboBox)
+{
+    setAccessibleName(tr("Review queue"));
+    m_list->setAccessibleName(tr("Flagged segments"));
+    m_details->setWordWrap(true);
+    m_details->setTextFormat(Qt::RichText);
+    m_details->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+    m_answer->setReadOnly(true);
+    m_answer->setMaximumHeight(70);
+    m_answer->setPlaceholderText(tr("The VLM's raw answer appears here (Q asks it)."));
+    m_rule->addItem(tr("set-safe (no ground truth needed)"), int(AcceptRule::SetSafe));
+    m_rule->addItem(tr("edit-safe (audit: needs ground truth)"), int(AcceptRule::EditSafe));
+    auto *top = new QHBoxLayout;
+    top->addWidget(m_split);
+    top->addStretch(1);
+    top->addWidget(m_progress);
+    auto *thumbs = new QHBoxLayout;
+    const QString names[3] = {tr("before"), tr("flagged"), tr("after")};
+    for (int i = 0; i < 3; ++i) {
+        m_thumbs[i] = new FrameView;
+        m_thumbs[i]->setMinimumSize(96, 72);
+        m_thumbs[i]->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
+        m_thumbs[i]->setFixedHeight(110);
+        m_thumbs[i]->setAccessibleName(names[i]);
+        thumbs->addWidget(m_thumbs[i]);
+    }
+    auto *buttons = new QHBoxLayout;
+    const auto button = [&](const QString &text, auto signal) {
+        auto *b = new QPushButton(text);
+        b->setFocusPolicy(Qt::NoFocus);
+        connect(b, &QPushButton::clicked, this, [this, signal] {
+            if (currentIndex() >= 0)
+                Q_EMIT(this->*signal)(currentIndex());
+        });
+        buttons->addWidget(b);
+    };
+    button(tr("Accept (A)"), &ReviewPanel::acceptRequested);
+    button(tr("Reject (R)"), &ReviewPanel::rejectRequested);
+    button(tr("Relabel (E)"), &ReviewPanel::relabelRequested);
+    button(tr("Ask VLM (Q)"), &ReviewPanel::askVlmRequested);
+    auto *all = new QHBoxLayout;
+    auto *acceptAll = new QPushButton(tr("Accept All..."));
+    acceptAll->setFocusPolicy(Qt::NoFocus);
+    connect(acceptAll, &QPushButton::clicked, this, [this] { Q_EMIT acceptAllRequested(acceptAllRule()); });
+    all->addWidget(new QLabel(tr("Rule")));
+    all->addWidget(m_rule, 1);
+    all->addWidget(acceptAll);
+    auto *layout = new QVBoxLayout(this);
+    layout->setContentsMargins(4, 4, 4, 4);
+    layout->addLayout(top);
+    layout->addWidget(m_list, 2);
+    layout->addLayout(thumbs);
+    layout->addWidget(m_details);
+    layout->addWidget(m_answer);
+    layout->addLayout(buttons);
+    layout->addLayout(all);
+    connect(m_list, &QListWidget::currentRowChanged, this, [this](int row) {
+        showCurrent();
+        if (row >= 0)
+            Q_EMIT itemSelected(row);
+    });
+    connect(m_split, &QCheckBox::toggled, this, &ReviewPanel::scopeChanged);
+    const auto emitFor = [this](auto signal) {
+        return [this, signal] {
+            if (currentIndex() >= 0)
+                Q_EMIT(this->*signal)(currentIndex());
+        };
+    };
+    addKey(tr("Accept"), {QKeySequence(Qt::Key_A)}, emitFor(&ReviewPanel::acceptRequested));
+    addKey(tr("Reject"), {QKeySequence(Qt::Key_R)}, emitFor(&ReviewPanel::rejectRequested));
+    addKey(tr("Relabel"), {QKeySequence(Qt::Key_E), QKeySequence(Qt::Key_F2)}, emitFor(&ReviewPanel::relabelRequested));
+    addKey(tr("Ask VLM"), {QKeySequence(Qt::Key_Q)}, emitFor(&ReviewPanel::askVlmRequested));
+    addKey(tr("Next"), {QKeySequence(Qt::Key_J)}, [this] { setCurrentIndex(std::min(currentIndex() + 1, m_list->count() - 1)); });
+    addKey(tr("Previous"), {QKeySequence(Qt::Key_K)}, [this] { setCurrentIndex(std::max(currentIndex() - 1, 0)); });
+}
+
+ReviewPanel::~ReviewPanel() = default;
+
+QAction *ReviewPanel::addKey(const QString &text, const QList<QKeySequence> &keys, std::function<void()> slot)
+{
+    auto *a = new QAction(text, this);
+    a->setShortcuts(keys);
+    a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    connect(a, &QAction::triggered, this, std::move(slot));
+    addAction(a);
+    return a;
+}
+
+void ReviewPanel::setQueue(const ReviewQueue *queue, const Dataset *dataset)
+{
+    if (dataset != m_dataset)
+        m_readers.clear();
+    m_queue = queue;
+    m_dataset = dataset;
+    refresh();
+}
+
+bool ReviewPanel::wholeSplit() const { return m_split->isChecked(); }
+AcceptRule ReviewPanel::acceptAllRule() const { return AcceptRule(m_rule->currentData().toInt()); }
+int ReviewPanel::currentIndex() const { return m_list->currentRow(); }
+
+void ReviewPanel::setCurrentIndex(int index)
+{
+    if (index >= 0 && index < m_list->count())
+        m_list->setCurrentRow(index);
+}
+
+int ReviewPanel::nextPending() const
+{
+    if (!m_queue || m_queue->items().empty())
+        return -1;
+    const int n = int(m_queue->items().size());
+    for (int step = 1; step <= n; ++step) {
+        const int i = (std::max(0, currentIndex()) + step) % n;
+        if (m_queue->items()[std::size_t(i)].decision == ReviewDecision::Pending)
+            return i;
+    }
+    return -1;
+}
+
+void ReviewPanel::refresh()
+{
+    const int keep = currentIndex();
+    const QSignalBlocker block(m_list);
+    m_list->clear();
+    if (!m_queue || !m_dataset) {
+        m_progress->clear();
+        showCurrent();
+        return;
+    }
+    const Vocabulary &v = m_dataset->vocabulary;
+    for (const ReviewItem &item : m_queue->items()) {
+        QString text = tr("%1  %2-%3  %4").arg(item.stream).arg(item.segment.start).arg(item.segment.end - 1).arg(v.displayName(item.segment.label));
+        if (item.meanSetSize > 0)
+            text += tr("  set %1").arg(item.meanSetSize, 0, 'f', 1);
+        text += tr("  conf %1").arg(item.meanConfidence, 0, 'f', 2);
+        if (item.suggested >= 0)
+            text += tr("  -> %1").arg(v.displayName(item.suggested));
+        if (item.decision != ReviewDecision::Pending)
+            text += QStringLiteral("  [%1]").arg(reviewDecisionName(item.decision));
+        auto *row = new QListWidgetItem(text, m_list);
+        if (item.decision != ReviewDecision::Pending)
+            row->setForeground(palette().color(QPalette::PlaceholderText));
+    }
+    const int total = int(m_queue->items().size());
+    m_progress->setText(tr("%1 of %2 reviewed").arg(total - m_queue->pendingCount()).arg(total));
+    m_list->setCurrentRow(std::clamp(keep, total > 0 ? 0 : -1, total - 1));
+    showCurrent();
+}
+
+void ReviewPanel::showCurrent()
+{
+    const int index = currentIndex();
+    if (!m_queue || !m_dataset || index < 0 || index >= int(m_queue->items().size())) {
+        for (FrameView *t : m_thumbs)
+            t->setMessage(QString(), QString());
+        m_details->setText(m_queue && m_queue->items().empty() ? tr("No flagged segments: run inference (Model menu) or load predictions.") : QString());
+        m_answer->clear();
+        return;
+    }
+    const ReviewItem &item = m_queue->items()[std::size_t(index)];
+    const Vocabulary &v = m_dataset->vocabulary;
+    const StreamRef ref = m_dataset->find(item.stream);
+    // Thumbnails just before, in the middle of and just after the flagged segment.
+    VideoFrameReader *reader = nullptr;
+    if (ref.isValid() && !m_dataset->stream(ref).video.isEmpty()) {
+        auto &slot = m_readers[item.stream];
+        if (!slot) {
+            slot = std::make_unique<VideoFrameReader>();
+            (void)slot->open(m_dataset->absolutePath(m_dataset->stream(ref).video));
+        }
+        reader = slot->isOpen() ? slot.get() : nullptr;
+    }
+    const int frames[3] = {std::max(0, item.segment.start - 5), (item.segment.start + item.segment.end) / 2, item.segment.end + 4};
+    const QString captions[3] = {tr("before"), tr("flagged"), tr("after")};
+    for (int i = 0; i < 3; ++i) {
+        if (!reader) {
+            m_thumbs[i]->setMessage(tr("no video"), captions[i]);
+            continue;
+        }
+        const int f = std::min(frames[i], reader->frameCount() - 1);
+        if (auto image = reader->frame(f))
+            m_thumbs[i]->setFrame(*image, QStringLiteral("%1 %2").arg(captions[i]).arg(f));
+        else
+            m_thumbs[i]->setMessage(image.error(), captions[i]);
+    }
+    QString html = tr("<b>%1</b>, frames %2-%3 (%4 frames)<br>predicted: <b>%5</b>, mean confidence %6%7")
+                       .arg(item.stream.toHtmlEscaped()).arg(item.segment.start).arg(item.segment.end - 1).arg(item.segment.length())
+                       .arg(v.displayName(item.segment.label).toHtmlEscaped()).arg(item.meanConfidence, 0, 'f', 2)
+                       .arg(item.tooShort ? tr(", short") : QString());
+    if (!item.setMembers.empty()) {
+        QStringList members;
+        for (const auto &[label, p] : item.setMembers)
+            members << (p >= 0 ? QStringLiteral("%1 %2").arg(v.displayName(label).toHtmlEscaped()).arg(p, 0, 'f', 2) : v.displayName(label).toHtmlEscaped());
+        html += tr("<br>conformal set (mean size %1): %2").arg(item.meanSetSize, 0, 'f', 1).arg(members.join(QStringLiteral(", ")));
+    }
+    html += item.suggested >= 0 ? tr("<br>VLM suggests: <b>%1</b>%2").arg(v.displayName(item.suggested).toHtmlEscaped(),
+                                                                          item.ruleAccepted ? tr(" (kept by the acceptance rule)") : QString())
+                                : tr("<br>VLM: no suggestion yet");
+    html += tr("<br>decision: %1").arg(reviewDecisionName(item.decision));
+    if (item.finalLabel >= 0)
+        html += QStringLiteral(" (%1)").arg(v.displayName(item.finalLabel).toHtmlEscaped());
+    m_details->setText(html);
+    m_answer->setPlainText(item.answer);
+}
+
+QString ReviewPanel::detailsText() const
+{
+    QTextDocument doc;
+    doc.setHtml(m_details->text());
+    return doc.toPlainText();
+}
+
+QString ReviewPanel::answerText() const { return m_answer->toPlainText(); }
+
+} // namespace xtas

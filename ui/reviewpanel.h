@@ -1,0 +1,73 @@
+#pragma once
+// ReviewPanel: the review queue of flagged segments (most uncertain first) for the current stream
+// or its whole split. For the selected item: BEFORE / FLAGGED / AFTER frames, the predicted label,
+// the conformal set with mean probabilities, the VLM's suggestion and raw answer, the decision.
+// Keys: A accept, R reject, E relabel, Q ask the VLM, J/K (or Down/Up) next/previous. It only
+// reads the queue; the main window carries out what is asked (undoably).
+
+#include "annotation/reviewqueue.h"
+#include "data/dataset.h"
+#include "media/videoframereader.h"
+
+#include <QWidget>
+
+#include <map>
+#include <memory>
+
+class QCheckBox;
+class QComboBox;
+class QLabel;
+class QListWidget;
+class QPlainTextEdit;
+
+namespace xtas {
+
+class FrameView;
+
+class ReviewPanel : public QWidget {
+    Q_OBJECT
+public:
+    explicit ReviewPanel(QWidget *parent = nullptr);
+    ~ReviewPanel() override;
+
+    // The panel reads `queue` (owned by the caller) until the next call.
+    void setQueue(const ReviewQueue *queue, const Dataset *dataset);
+    void refresh();
+    int currentIndex() const;
+    void setCurrentIndex(int index);
+    // The next pending item after the current one (wrapping), or -1.
+    int nextPending() const;
+    bool wholeSplit() const;
+    AcceptRule acceptAllRule() const;
+
+    QListWidget *list() const { return m_list; }
+    FrameView *thumbnail(int i) const { return m_thumbs[i]; }
+    QString detailsText() const;
+    QString answerText() const;
+
+Q_SIGNALS:
+    void itemSelected(int index);
+    void acceptRequested(int index);
+    void rejectRequested(int index);
+    void relabelRequested(int index);
+    void askVlmRequested(int index);
+    void acceptAllRequested(xtas::AcceptRule rule);
+    void scopeChanged(bool wholeSplit);
+
+private:
+    void showCurrent();
+    QAction *addKey(const QString &text, const QList<QKeySequence> &keys, std::function<void()> slot);
+
+    const ReviewQueue *m_queue = nullptr;
+    const Dataset *m_dataset = nullptr;
+    std::map<QString, std::unique_ptr<VideoFrameReader>> m_readers;
+    QCheckBox *m_split;
+    QLabel *m_progress;
+    QListWidget *m_list;
+    FrameView *m_thumbs[3];
+    QLabel *m_details;
+    QPlainTextEdit *m_answer;
+    QComboBox *m_rule;
+};
+
+} // namespace xtas
