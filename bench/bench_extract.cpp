@@ -4,7 +4,7 @@
 // per hour of video against that peak and, given an X3D-M-shaped TorchScript file
 // (bench/x3d_standin.py: the real architecture with random weights), as measured.
 // Run: build/release/bench/bench_extract [THREADS] [FRAMES] [BACKBONE.pt [CLIPS [BATCHES]]]
-//      e.g. bench_extract 2 300 /tmp/x3d_standin.pt 16 1,2,4,8
+//      e.g. bench_extract 2 300 /tmp/x3d_standin.pt 24 1,2,4,8
 #include "media/clipsampler.h"
 #include "ml/backboneprobe.h"
 #include "ml/featureextractor.h"

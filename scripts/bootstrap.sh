@@ -14,9 +14,10 @@ mode="${1:-workbench}"
 packages=(
   build-essential cmake ninja-build pkg-config git
   qt6-base-dev qt6-base-dev-tools libgl-dev
+  qt6-tools-dev qt6-tools-dev-tools qt6-l10n-tools qt6-translations-l10n
   libopencv-dev libeigen3-dev libbenchmark-dev
   libtorch-dev libopenblas0-openmp
-  python3 python3-numpy python3-yaml fonts-dejavu-core
+  python3 python3-numpy python3-yaml fonts-dejavu-core fonts-wqy-microhei
 )
 
 install_missing() {

@@ -18,28 +18,6 @@
 
 using namespace xtas;
 
-namespace {
-
-// The longest gap between 5 ms timer ticks on the GUI thread while `condition` is false.
-template <typename Condition>
-qint64 longestStall(Condition condition, int timeoutMs)
-{
-    QElapsedTimer total, since;
-    total.start();
-    since.start();
-    qint64 worst = 0;
-    QTimer tick;
-    QObject::connect(&tick, &QTimer::timeout, [&] {
-        worst = std::max(worst, since.restart());
-    });
-    tick.start(5);
-    while (!condition() && total.elapsed() < timeoutMs)
-        QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
-    return worst;
-}
-
-} // namespace
-
 class TestJobs : public QObject {
     Q_OBJECT
 private:
@@ -77,13 +55,13 @@ private Q_SLOTS:
         QSignalSpy finished(&job, &Job::finished);
         job.start();
         QCOMPARE(job.state(), Job::State::Running);
-        const qint64 stallWhileRunning = longestStall([&] { return steps.load() > 100; }, 10000);
+        const qint64 stallWhileRunning = xtas::test::longestStallUntil([&] { return steps.load() > 100; }, 10000);
         QVERIFY(job.progress() > 0);
         QVERIFY(job.statusText().startsWith(QStringLiteral("step")));
         QElapsedTimer cancelTime;
         cancelTime.start();
         job.cancel();
-        const qint64 stallWhileCancelling = longestStall([&] { return !finished.isEmpty(); }, 10000);
+        const qint64 stallWhileCancelling = xtas::test::longestStallUntil([&] { return !finished.isEmpty(); }, 10000);
         QCOMPARE(finished.count(), 1);
         QCOMPARE(job.state(), Job::State::Cancelled);
         QVERIFY(cancelTime.elapsed() < 5000);
@@ -136,7 +114,7 @@ private Q_SLOTS:
         QSignalSpy epochs(&job, &TrainJob::epochFinished);
         QSignalSpy finished(&job, &Job::finished);
         job.start();
-        const qint64 stall = longestStall([&] { return !finished.isEmpty(); }, 120000);
+        const qint64 stall = xtas::test::longestStallUntil([&] { return !finished.isEmpty(); }, 120000);
         QVERIFY2(!finished.isEmpty(), qPrintable(job.log().join(QLatin1Char('\n'))));
         QVERIFY2(job.state() == Job::State::Succeeded, qPrintable(job.log().join(QLatin1Char('\n'))));
         QCOMPARE(epochs.count(), 3);

@@ -30,35 +30,6 @@
 
 using namespace xtas;
 
-namespace {
-
-bool copyTree(const QString &from, const QString &to)
-{
-    QDir().mkpath(to);
-    for (const QFileInfo &fi : QDir(from).entryInfoList(QDir::Files | QDir::Dirs | QDir::NoDotAndDotDot)) {
-        const QString target = QDir(to).filePath(fi.fileName());
-        if (fi.isDir() ? !copyTree(fi.filePath(), target) : !QFile::copy(fi.filePath(), target))
-            return false;
-    }
-    return true;
-}
-
-qint64 longestStallUntil(const std::function<bool()> &done, int timeoutMs)
-{
-    QElapsedTimer total, since;
-    total.start();
-    since.start();
-    qint64 worst = 0;
-    QTimer tick;
-    QObject::connect(&tick, &QTimer::timeout, [&] { worst = std::max(worst, since.restart()); });
-    tick.start(5);
-    while (!done() && total.elapsed() < timeoutMs)
-        QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
-    return worst;
-}
-
-} // namespace
-
 class TestModelLoop : public QObject {
     Q_OBJECT
 private:
@@ -97,7 +68,7 @@ private Q_SLOTS:
         QStandardPaths::setTestModeEnabled(true);
         qputenv("XTAS_CLI", XTAS_BIN);
         m_sample = m_dir.filePath(QStringLiteral("sample"));
-        QVERIFY(copyTree(QStringLiteral(XTAS_SOURCE_DIR "/samples/toycar"), m_sample));
+        QVERIFY(xtas::test::copyTree(QStringLiteral(XTAS_SOURCE_DIR "/samples/toycar"), m_sample));
     }
 
     void init()
@@ -113,7 +84,7 @@ private Q_SLOTS:
         QVERIFY(w->modelBundle().endsWith(QStringLiteral("models/toycar-small"))); // the dataset's own model
         Job *job = w->runInference(w->currentDemonstrationStreams());
         QVERIFY(job);
-        const qint64 stall = longestStallUntil([job] { return job->isFinished(); }, 60000);
+        const qint64 stall = xtas::test::longestStallUntil([job] { return job->isFinished(); }, 60000);
         QCOMPARE(job->state(), Job::State::Succeeded);
         qInfo("longest GUI-thread stall during inference on a demonstration: %lld ms", stall);
         QVERIFY(stall < 250);
@@ -131,7 +102,7 @@ private Q_SLOTS:
             all << w->dataset().stream(ref).name;
         Job *many = w->runInference(all);
         many->cancel();
-        const qint64 cancelStall = longestStallUntil([many] { return many->isFinished(); }, 60000);
+        const qint64 cancelStall = xtas::test::longestStallUntil([many] { return many->isFinished(); }, 60000);
         QCOMPARE(many->state(), Job::State::Cancelled);
         QVERIFY(cancelStall < 250);
     }
@@ -304,7 +275,7 @@ private Q_SLOTS:
         QCOMPARE(args.mid(args.indexOf(QStringLiteral("--epochs")), 2), (QStringList{QStringLiteral("--epochs"), QStringLiteral("2")}));
         m_answer = QMessageBox::Yes; // "use the new bundle?"
         Job *job = w->startTraining(args, out);
-        const qint64 stall = longestStallUntil([job] { return job->isFinished(); }, 180000);
+        const qint64 stall = xtas::test::longestStallUntil([job] { return job->isFinished(); }, 180000);
         QVERIFY2(job->state() == Job::State::Succeeded, qPrintable(job->log().join(QLatin1Char('\n'))));
         qInfo("longest GUI-thread stall during fine-tuning: %lld ms", stall);
         QCOMPARE(int(qobject_cast<TrainJob *>(job)->history().size()), 2);

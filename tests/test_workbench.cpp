@@ -23,17 +23,6 @@ using namespace xtas;
 
 namespace {
 
-bool copyTree(const QString &from, const QString &to)
-{
-    QDir().mkpath(to);
-    for (const QFileInfo &fi : QDir(from).entryInfoList(QDir::Files | QDir::Dirs | QDir::NoDotAndDotDot)) {
-        const QString target = QDir(to).filePath(fi.fileName());
-        if (fi.isDir() ? !copyTree(fi.filePath(), target) : !QFile::copy(fi.filePath(), target))
-            return false;
-    }
-    return true;
-}
-
 // Answers every question the window asks with `answer`, and counts them.
 struct ScriptedPrompt {
     QMessageBox::StandardButton answer = QMessageBox::Cancel;
@@ -80,7 +69,7 @@ private Q_SLOTS:
         QStandardPaths::setTestModeEnabled(true);
         m_sample = m_dir.filePath(QStringLiteral("sample"));
         m_recovery = m_dir.filePath(QStringLiteral("recovery"));
-        QVERIFY(copyTree(QStringLiteral(XTAS_SOURCE_DIR "/samples/toycar"), m_sample));
+        QVERIFY(xtas::test::copyTree(QStringLiteral(XTAS_SOURCE_DIR "/samples/toycar"), m_sample));
     }
 
     void init()

@@ -2,12 +2,17 @@
 // Shared test helpers: where ../shared/data is, and small file writers.
 
 #include <QByteArray>
+#include <QCoreApplication>
+#include <QElapsedTimer>
+#include <QTimer>
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
 #include <QProcess>
 #include <QString>
 #include <QtTest>
+
+#include <functional>
 
 namespace xtas::test {
 
@@ -24,6 +29,34 @@ inline void writeFile(const QString &path, const QByteArray &bytes)
     QFile f(path);
     QVERIFY2(f.open(QIODevice::WriteOnly), qPrintable(path));
     f.write(bytes);
+}
+
+// A copy of a folder tree (e.g. the bundled sample, so a test may write into it).
+inline bool copyTree(const QString &from, const QString &to)
+{
+    QDir().mkpath(to);
+    for (const QFileInfo &fi : QDir(from).entryInfoList(QDir::Files | QDir::Dirs | QDir::NoDotAndDotDot)) {
+        const QString target = QDir(to).filePath(fi.fileName());
+        if (fi.isDir() ? !copyTree(fi.filePath(), target) : !QFile::copy(fi.filePath(), target))
+            return false;
+    }
+    return true;
+}
+
+// The longest gap between 5 ms timer ticks of this thread's event loop while `done()` is false:
+// how long the GUI thread would have stalled.
+inline qint64 longestStallUntil(const std::function<bool()> &done, int timeoutMs)
+{
+    QElapsedTimer total, since;
+    total.start();
+    since.start();
+    qint64 worst = 0;
+    QTimer tick;
+    QObject::connect(&tick, &QTimer::timeout, [&] { worst = std::max(worst, since.restart()); });
+    tick.start(5);
+    while (!done() && total.elapsed() < timeoutMs)
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+    return worst;
 }
 
 inline QByteArray readFile(const QString &path)

@@ -1,6 +1,7 @@
 #include "mainwindow.h"
 
 #include "annotation/playbackclock.h"
+#include "annotation/segmenttrackmodel.h"
 #include "datasettreemodel.h"
 #include "inspectorpanel.h"
 #include "labelpalette.h"
@@ -160,6 +161,13 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
         QAction *play = action(QStringLiteral("play"));
         play->setText(playing ? tr("Pause") : tr("Play"));
         play->setIconText(play->text());
+    });
+    m_reviewPanel->setGroundTruthLookup([this](const QString &stream, int frame) {
+        const AnnotationEditor *e = m_workspace->openEditor(stream);
+        if (!e || frame < 0 || frame >= e->document().frameCount)
+            return -2;
+        const int row = segmentAt(e->document().plainSegments(), frame);
+        return row < 0 ? -2 : e->document().segments[std::size_t(row)].label;
     });
     connect(m_reviewPanel, &ReviewPanel::itemSelected, this, &MainWindow::selectReviewItem);
     connect(m_reviewPanel, &ReviewPanel::acceptRequested, this, &MainWindow::acceptSuggestion);
@@ -345,7 +353,7 @@ void MainWindow::showDetails(StreamRef ref)
     const auto row = [&html](const QString &key, const QString &value) {
         html += QStringLiteral("<tr><td><b>%1</b>&nbsp;&nbsp;</td><td>%2</td></tr>").arg(key, value);
     };
-    row(tr("Demonstration"), QStringLiteral("%1 (%2)").arg(demo.id.toHtmlEscaped(), domainName(demo.domain)));
+    row(tr("Demonstration"), QStringLiteral("%1 (%2)").arg(demo.id.toHtmlEscaped(), demo.domain == Domain::Hand ? tr("hand") : tr("robot")));
     row(tr("View"), s.view.isEmpty() ? tr("single") : s.view);
     row(tr("Splits"), s.splits.join(QStringLiteral(", ")).toHtmlEscaped());
     row(tr("Frames"), s.frames >= 0 ? QString::number(s.frames) : tr("unknown"));
@@ -550,7 +558,7 @@ void MainWindow::updatePosition()
                     .arg(e->model()->labelText(s.label).toHtmlEscaped())
                     .arg(row + 1).arg(e->document().segments.size()).arg(s.start).arg(s.end - 1).arg(s.end - s.start)
                     .arg(fps.secondsOf(s.end - s.start), 0, 'f', 2)
-                    .arg(provenanceName(s.source), s.author.isEmpty() ? QString() : tr(" by %1").arg(s.author.toHtmlEscaped()));
+                    .arg(SegmentTrackModel::provenanceText(s.source), s.author.isEmpty() ? QString() : tr(" by %1").arg(s.author.toHtmlEscaped()));
     }
     for (const StreamInfo &s : demo.streams) {
         const auto it = m_overlays.constFind(s.name);

@@ -176,7 +176,7 @@ int MainWindow::acceptAll(AcceptRule rule)
         lines << tr("edit-safe needs ground truth; skipped: %1").arg(skipped.join(QStringLiteral(", ")));
     const auto answer = m_prompt(tr("Accept All"),
                                  tr("The %1 rule keeps %2 of %3 pending suggestions.\n%4\n\nWrite them into the ground truth?")
-                                     .arg(acceptRuleName(rule)).arg(kept).arg(total).arg(lines.join(QLatin1Char('\n'))),
+                                     .arg(rule == AcceptRule::EditSafe ? tr("edit-safe") : rule == AcceptRule::SetSafe ? tr("set-safe") : tr("none")).arg(kept).arg(total).arg(lines.join(QLatin1Char('\n'))),
                                  QMessageBox::Yes | QMessageBox::No);
     if (answer != QMessageBox::Yes || kept == 0)
         return 0;

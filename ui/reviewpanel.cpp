@@ -15,6 +15,21 @@
 
 namespace xtas {
 
+namespace {
+
+QString decisionText(ReviewDecision d)
+{
+    switch (d) {
+    case ReviewDecision::Pending: return ReviewPanel::tr("pending");
+    case ReviewDecision::Accepted: return ReviewPanel::tr("accepted");
+    case ReviewDecision::Rejected: return ReviewPanel::tr("rejected");
+    case ReviewDecision::Relabelled: return ReviewPanel::tr("relabelled");
+    }
+    return {};
+}
+
+} // namespace
+
 ReviewPanel::ReviewPanel(QWidget *parent)
     : QWidget(parent), m_split(new QCheckBox(tr("Whole split"))), m_progress(new QLabel), m_list(new QListWidget), m_details(new QLabel),
       m_answer(new QPlainTextEdit), m_rule(new QComboBox)
@@ -107,8 +122,10 @@ QAction *ReviewPanel::addKey(const QString &text, const QList<QKeySequence> &key
 
 void ReviewPanel::setQueue(const ReviewQueue *queue, const Dataset *dataset)
 {
-    if (dataset != m_dataset)
+    if (!dataset || dataset->root != m_root) { // another dataset: its videos, not the old ones
         m_readers.clear();
+        m_root = dataset ? dataset->root : QString();
+    }
     m_queue = queue;
     m_dataset = dataset;
     refresh();
@@ -156,7 +173,7 @@ void ReviewPanel::refresh()
         if (item.suggested >= 0)
             text += tr("  -> %1").arg(v.displayName(item.suggested));
         if (item.decision != ReviewDecision::Pending)
-            text += QStringLiteral("  [%1]").arg(reviewDecisionName(item.decision));
+            text += QStringLiteral("  [%1]").arg(decisionText(item.decision));
         auto *row = new QListWidgetItem(text, m_list);
         if (item.decision != ReviewDecision::Pending)
             row->setForeground(palette().color(QPalette::PlaceholderText));
@@ -207,6 +224,13 @@ void ReviewPanel::showCurrent()
                        .arg(item.stream.toHtmlEscaped()).arg(item.segment.start).arg(item.segment.end - 1).arg(item.segment.length())
                        .arg(v.displayName(item.segment.label).toHtmlEscaped()).arg(item.meanConfidence, 0, 'f', 2)
                        .arg(item.tooShort ? tr(", short") : QString());
+    if (m_groundTruth) {
+        const int gt = m_groundTruth(item.stream, (item.segment.start + item.segment.end) / 2);
+        if (gt >= 0)
+            html += tr("<br>ground truth now: <b>%1</b>").arg(v.displayName(gt).toHtmlEscaped());
+        else if (gt == -1)
+            html += tr("<br>ground truth now: unlabelled");
+    }
     if (!item.setMembers.empty()) {
         QStringList members;
         for (const auto &[label, p] : item.setMembers)
@@ -216,7 +240,7 @@ void ReviewPanel::showCurrent()
     html += item.suggested >= 0 ? tr("<br>VLM suggests: <b>%1</b>%2").arg(v.displayName(item.suggested).toHtmlEscaped(),
                                                                           item.ruleAccepted ? tr(" (kept by the acceptance rule)") : QString())
                                 : tr("<br>VLM: no suggestion yet");
-    html += tr("<br>decision: %1").arg(reviewDecisionName(item.decision));
+    html += tr("<br>decision: %1").arg(decisionText(item.decision));
     if (item.finalLabel >= 0)
         html += QStringLiteral(" (%1)").arg(v.displayName(item.finalLabel).toHtmlEscaped());
     m_details->setText(html);

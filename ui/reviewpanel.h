@@ -11,6 +11,7 @@
 
 #include <QWidget>
 
+#include <functional>
 #include <map>
 #include <memory>
 
@@ -40,6 +41,9 @@ public:
     bool wholeSplit() const;
     AcceptRule acceptAllRule() const;
 
+    // The ground-truth label of a stream's frame now (-1: unlabelled, -2: unknown), for "current label".
+    void setGroundTruthLookup(std::function<int(const QString &stream, int frame)> lookup) { m_groundTruth = std::move(lookup); }
+
     QListWidget *list() const { return m_list; }
     FrameView *thumbnail(int i) const { return m_thumbs[i]; }
     QString detailsText() const;
@@ -60,6 +64,7 @@ private:
 
     const ReviewQueue *m_queue = nullptr;
     const Dataset *m_dataset = nullptr;
+    QString m_root;
     std::map<QString, std::unique_ptr<VideoFrameReader>> m_readers;
     QCheckBox *m_split;
     QLabel *m_progress;
@@ -68,6 +73,7 @@ private:
     QLabel *m_details;
     QPlainTextEdit *m_answer;
     QComboBox *m_rule;
+    std::function<int(const QString &, int)> m_groundTruth;
 };
 
 } // namespace xtas

@@ -417,7 +417,7 @@ QString TimelineWidget::tooltipAt(const QPoint &pos) const
         if (i >= int(segs.size()) || segs[std::size_t(i)].start > frame)
             return {};
         const AnnotatedSegment &s = segs[std::size_t(i)];
-        const QString source = s.author.isEmpty() ? provenanceName(s.source) : tr("%1 by %2").arg(provenanceName(s.source), s.author);
+        const QString source = s.author.isEmpty() ? SegmentTrackModel::provenanceText(s.source) : tr("%1 by %2").arg(SegmentTrackModel::provenanceText(s.source), s.author);
         return QStringLiteral("%1: %2").arg(m_gtName.toHtmlEscaped(), segmentText(s.segment(), source));
     }
     const TimelineTrack &track = m_tracks[std::size_t(row - 1)];
@@ -479,6 +479,8 @@ void TimelineWidget::mousePressEvent(QMouseEvent *event)
 void TimelineWidget::mouseMoveEvent(QMouseEvent *event)
 {
     const int x = int(event->position().x());
+    if (m_dragBoundary > 0 && !m_gt)
+        m_dragBoundary = -1; // the track went away mid-drag
     if (m_dragBoundary > 0) {
         const auto &segs = m_gt->document().segments;
         const int lo = segs[std::size_t(m_dragBoundary - 1)].start + 1;

@@ -2,8 +2,14 @@
 #include "mainwindow.h"
 #include "timelinewidget.h"
 
+#include "app/workbenchsettings.h"
+
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QLibraryInfo>
+#include <QLocale>
+#include <QSettings>
+#include <QTranslator>
 #include <QDir>
 #include <QFileInfo>
 #include <QMessageBox>
@@ -19,6 +25,24 @@ QString findSample()
     if (QFileInfo::exists(installed))
         return QDir::cleanPath(installed);
     return QStringLiteral(XTAS_SAMPLE_DIR);
+}
+
+// The interface language: the settings' choice, else the system's; English needs nothing.
+void installTranslators(QApplication &app, const QString &override)
+{
+    QSettings settings;
+    QString language = override.isEmpty() ? xtas::WorkbenchSettings::load(settings).language : override;
+    if (language.isEmpty())
+        language = QLocale::system().name();
+    if (language.startsWith(QLatin1String("en")))
+        return;
+    auto *ours = new QTranslator(&app);
+    if (ours->load(QStringLiteral("xtas_%1").arg(language), QStringLiteral(":/i18n")) ||
+        ours->load(QStringLiteral("xtas_%1").arg(language.section(QLatin1Char('_'), 0, 0)), QStringLiteral(":/i18n")))
+        QApplication::installTranslator(ours);
+    auto *qt = new QTranslator(&app); // Qt's own dialogs (qt6-translations-l10n), when installed
+    if (qt->load(QStringLiteral("qtbase_%1").arg(language), QLibraryInfo::path(QLibraryInfo::TranslationsPath)))
+        QApplication::installTranslator(qt);
 }
 
 } // namespace
@@ -37,7 +61,9 @@ int main(int argc, char **argv)
     parser.addPositionalArgument(QStringLiteral("DATASET"), QStringLiteral("Dataset folder (default: the bundled sample)."));
     parser.addOption({QStringLiteral("stream"), QStringLiteral("Select this stream after opening."), QStringLiteral("NAME")});
     parser.addOption({QStringLiteral("screenshot"), QStringLiteral("Render the window to FILE (PNG) and exit."), QStringLiteral("FILE")});
+    parser.addOption({QStringLiteral("language"), QStringLiteral("Interface language for this run: en, de or zh_CN."), QStringLiteral("CODE")});
     parser.process(app);
+    installTranslators(app, parser.value(QStringLiteral("language")));
 
     const QString sample = findSample();
     const QString folder = parser.positionalArguments().value(0, sample);

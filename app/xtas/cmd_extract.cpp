@@ -46,7 +46,7 @@ int runExtract(const QStringList &args)
         {QStringLiteral("stride"), QStringLiteral("Temporal stride inside a clip (1, the paper; the model zoo uses 5)."), QStringLiteral("N")},
         {QStringLiteral("crop"), QStringLiteral("Centre crop (the JSON's, else 224)."), QStringLiteral("N")},
         {QStringLiteral("short-side"), QStringLiteral("Short side before the crop (the JSON's, else 256 for crop 224)."), QStringLiteral("N")},
-        {QStringLiteral("batch"), QStringLiteral("Clips per forward pass (8)."), QStringLiteral("N")},
+        {QStringLiteral("batch"), QStringLiteral("Clips per forward pass (1: on CPU, batches make X3D-M slower)."), QStringLiteral("N")},
         {QStringLiteral("every"), QStringLiteral("Compute every k-th frame, interpolate the rest (1)."), QStringLiteral("K")},
         {QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")},
     };

@@ -55,6 +55,17 @@ QString SegmentTrackModel::labelText(int label) const
     return label == kUnlabelled ? tr("(unlabelled)") : m_vocabulary.displayName(label);
 }
 
+QString SegmentTrackModel::provenanceText(Provenance source)
+{
+    switch (source) {
+    case Provenance::Human: return tr("human");
+    case Provenance::Model: return tr("model");
+    case Provenance::Vlm: return tr("VLM");
+    case Provenance::Import: return tr("import");
+    }
+    return {};
+}
+
 QVariant SegmentTrackModel::data(const QModelIndex &index, int role) const
 {
     if (!checkIndex(index, CheckIndexOption::IndexIsValid | CheckIndexOption::ParentIsInvalid))
@@ -77,7 +88,7 @@ QVariant SegmentTrackModel::data(const QModelIndex &index, int role) const
         case EndColumn: return s.end;
         case LengthColumn: return s.end - s.start;
         case LabelColumn: return labelText(s.label);
-        case SourceColumn: return provenanceName(s.source);
+        case SourceColumn: return provenanceText(s.source);
         case AuthorColumn: return s.author;
         default: return {};
         }

@@ -29,6 +29,8 @@ public:
     QVariant headerData(int section, Qt::Orientation orientation, int role = Qt::DisplayRole) const override;
 
     QString labelText(int label) const;
+    // "human", "model", "VLM", "import" in the interface language.
+    static QString provenanceText(Provenance source);
 
 private:
     Vocabulary m_vocabulary;

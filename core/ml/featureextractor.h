@@ -44,7 +44,7 @@ struct ExtractOptions {
     int stride = 1;     // temporal stride inside a clip (the paper: 1)
     int crop = -1;      // centre crop; -1: the JSON's, else 224
     int shortSide = -1; // -1: the JSON's when the crop is the JSON's, else defaultShortSide(crop)
-    int batch = 8;      // clips per forward pass
+    int batch = 1;      // clips per forward pass (on CPU, X3D-M is fastest unbatched: README)
     int every = 1;      // compute every k-th frame (and the last), interpolate linearly between
 };
 
