@@ -807,7 +807,9 @@ void TestFeatureExtraction::cliExtractsAndInterrupts()
     QVERIFY(direct.ok());
     QCOMPARE(written->rows(), 192);
     QCOMPARE(written->cols(), 30);
-    QVERIFY(std::equal(direct->data(), direct->data() + 192 * 30, written->data()));
+    // Another process, maybe another thread count: equal up to the order of float sums.
+    for (int k = 0; k < 192 * 30; ++k)
+        QVERIFY2(std::abs(direct->data()[k] - written->data()[k]) < 1e-5, qPrintable(QStringLiteral("element %1").arg(k)));
 
     // Interrupted (SIGTERM, handled like Ctrl-C): exit 130, no .npy and no temporary file left.
     const QString longVideo = path(QStringLiteral("cli2/long.mp4"));
