@@ -226,11 +226,27 @@ private Q_SLOTS:
         QTest::mousePress(t, Qt::LeftButton, {}, QPoint(x1, y));
         QTest::mouseMove(t, QPoint(t->plotLeft() + 1, y));
         QTest::mouseRelease(t, Qt::LeftButton, {}, QPoint(t->plotLeft() + 1, y));
-        QCOMPARE(segmentsOf(*w)[std::size_t(b)].start, std::max(original[std::size_t(b - 1)].start + 1, int(std::ceil(t->frameAtX(t->plotLeft() + 1))) - 3));
+        QCOMPARE(segmentsOf(*w)[std::size_t(b)].start, std::max(original[std::size_t(b - 1)].start + 1, int(std::lround(t->frameAtX(t->plotLeft() + 1))) - 3));
         QCOMPARE(w->currentEditor()->document().checkConsistency(), QString());
         w->action(QStringLiteral("undo"))->trigger();
         w->action(QStringLiteral("undo"))->trigger();
         QCOMPARE(segmentsOf(*w), original);
+        // An edit in the middle of a drag (Delete shrinks the track) ends the drag: nothing breaks.
+        const int steps = w->currentEditor()->undoStack()->index();
+        const int last = int(segmentsOf(*w).size()) - 1;
+        const int xl = int(std::lround(t->xOfFrame(segmentsOf(*w)[std::size_t(last)].start + 3)));
+        t->fitAll();
+        const int xLast = int(std::lround(t->xOfFrame(segmentsOf(*w)[std::size_t(last)].start + 3)));
+        Q_UNUSED(xl);
+        QTest::mousePress(t, Qt::LeftButton, {}, QPoint(xLast, y));
+        w->seek(segmentsOf(*w)[std::size_t(last)].start + 3);
+        w->action(QStringLiteral("delete"))->trigger();
+        QTest::mouseMove(t, QPoint(xLast - 20, y));
+        QTest::mouseRelease(t, Qt::LeftButton, {}, QPoint(xLast - 20, y));
+        QCOMPARE(w->currentEditor()->undoStack()->index(), steps + 1); // the delete, no drag step
+        QCOMPARE(w->currentEditor()->document().checkConsistency(), QString());
+        w->action(QStringLiteral("undo"))->trigger();
+        t->zoomBy(0.25, 150);
         // A click that is not on a boundary seeks there.
         const int mid = (original[std::size_t(b)].start + original[std::size_t(b)].end) / 2;
         QTest::mouseClick(t, Qt::LeftButton, {}, QPoint(int(t->xOfFrame(mid + 3 + 0.5)), y));
@@ -321,6 +337,28 @@ private Q_SLOTS:
         w->action(QStringLiteral("redo"))->trigger();
         w->action(QStringLiteral("save"))->trigger();
         QVERIFY(!QFileInfo::exists(recoveryFile)); // saved: nothing left to recover
+        // "Later" (Cancel) keeps an autosave from an earlier session, even through autosaves.
+        w->seek(300);
+        w->action(QStringLiteral("split"))->trigger();
+        w->autosaveNow();
+        const QByteArray pending = xtas::test::readFile(recoveryFile);
+        w->setPrompt([](const QString &, const QString &, QMessageBox::StandardButtons) { return QMessageBox::Discard; });
+        w->hide();
+        w.reset(); // another crash
+        {
+            m_prompt = ScriptedPrompt();
+            m_prompt.answer = QMessageBox::Cancel;
+            auto later = openWindow(QStringLiteral("robot_002_left"));
+            QCOMPARE(m_prompt.asked, 1);
+            later->autosaveNow(); // clean editor: the earlier session's file is not its to remove
+            QCOMPARE(xtas::test::readFile(recoveryFile), pending);
+        }
+        m_prompt = ScriptedPrompt();
+        m_prompt.answer = QMessageBox::Yes;
+        w = openWindow(QStringLiteral("robot_002_left"));
+        QCOMPARE(m_prompt.asked, 1);
+        w->action(QStringLiteral("save"))->trigger();
+        edited = segmentsOf(*w); // what is saved now
         // Declining a recovery discards it.
         w->seek(400);
         w->action(QStringLiteral("split"))->trigger();

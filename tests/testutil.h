@@ -43,20 +43,31 @@ inline bool copyTree(const QString &from, const QString &to)
     return true;
 }
 
-// The longest gap between 5 ms timer ticks of this thread's event loop while `done()` is false:
-// how long the GUI thread would have stalled.
-inline qint64 longestStallUntil(const std::function<bool()> &done, int timeoutMs)
+// How the event loop of this thread kept turning while `done()` was false: 5 ms timer ticks
+// counted and the longest gap between them (how long a GUI thread would have stalled). A loop
+// blocked by the work sees one tick at the most.
+struct Responsiveness {
+    qint64 longestGapMs = 0;
+    int ticks = 0;
+    qint64 elapsedMs = 0;
+};
+
+inline Responsiveness measureResponsiveness(const std::function<bool()> &done, int timeoutMs)
 {
     QElapsedTimer total, since;
     total.start();
     since.start();
-    qint64 worst = 0;
+    Responsiveness r;
     QTimer tick;
-    QObject::connect(&tick, &QTimer::timeout, [&] { worst = std::max(worst, since.restart()); });
+    QObject::connect(&tick, &QTimer::timeout, [&] {
+        r.longestGapMs = std::max(r.longestGapMs, since.restart());
+        ++r.ticks;
+    });
     tick.start(5);
     while (!done() && total.elapsed() < timeoutMs)
         QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
-    return worst;
+    r.elapsedMs = total.elapsed();
+    return r;
 }
 
 inline QByteArray readFile(const QString &path)

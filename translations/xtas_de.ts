@@ -43,6 +43,10 @@
         <source>Import %1</source>
         <translation>%1 importieren</translation>
     </message>
+    <message>
+        <source>%1: there is no class %2 (the vocabulary has %3)</source>
+        <translation>%1: Es gibt keine Klasse %2 (das Vokabular hat %3)</translation>
+    </message>
 </context>
 <context>
     <name>xtas::AnnotationWorkspace</name>
@@ -751,12 +755,6 @@ Jetzt speichern?</translation>
         <translation>Ungespeicherte Änderungen wiederherstellen</translation>
     </message>
     <message>
-        <source>Unsaved changes to %1 were autosaved at %2 but never saved (the workbench closed unexpectedly).
-Recover them? (No discards the autosave.)</source>
-        <translation>Ungespeicherte Änderungen an %1 wurden um %2 automatisch gesichert, aber nie gespeichert (die Workbench wurde unerwartet beendet).
-Wiederherstellen? („Nein“ verwirft die automatische Sicherung.)</translation>
-    </message>
-    <message>
         <source>Recover autosaved changes</source>
         <translation>Automatisch gesicherte Änderungen wiederherstellen</translation>
     </message>
@@ -976,6 +974,12 @@ In die Ground Truth übernehmen?</translation>
             <numerusform>Das VLM hat %n Frage zu %1 beantwortet</numerusform>
             <numerusform>Das VLM hat %n Fragen zu %1 beantwortet</numerusform>
         </translation>
+    </message>
+    <message>
+        <source>Unsaved changes to %1 were autosaved at %2 but never saved (the workbench closed unexpectedly).
+Recover them? (No discards the autosave; Cancel keeps it for later.)</source>
+        <translation>Ungespeicherte Änderungen an %1 wurden um %2 automatisch gesichert, aber nie gespeichert (die Workbench wurde unerwartet beendet).
+Wiederherstellen? (Nein verwirft die Sicherung; Abbrechen behält sie für später.)</translation>
     </message>
 </context>
 <context>

@@ -43,6 +43,10 @@
         <source>Import %1</source>
         <translation>导入 %1</translation>
     </message>
+    <message>
+        <source>%1: there is no class %2 (the vocabulary has %3)</source>
+        <translation>%1：没有类别 %2（词汇表共有 %3 个）</translation>
+    </message>
 </context>
 <context>
     <name>xtas::AnnotationWorkspace</name>
@@ -750,12 +754,6 @@ Save them?</source>
         <translation>恢复未保存的更改</translation>
     </message>
     <message>
-        <source>Unsaved changes to %1 were autosaved at %2 but never saved (the workbench closed unexpectedly).
-Recover them? (No discards the autosave.)</source>
-        <translation>对 %1 的未保存更改已于 %2 自动保存，但从未正式保存（工作台意外关闭）。
-是否恢复？（选择“否”将丢弃自动保存。）</translation>
-    </message>
-    <message>
         <source>Recover autosaved changes</source>
         <translation>恢复自动保存的更改</translation>
     </message>
@@ -972,6 +970,12 @@ Write them into the ground truth?</source>
         <translation>
             <numerusform>VLM 已回答关于 %1 的 %n 个问题</numerusform>
         </translation>
+    </message>
+    <message>
+        <source>Unsaved changes to %1 were autosaved at %2 but never saved (the workbench closed unexpectedly).
+Recover them? (No discards the autosave; Cancel keeps it for later.)</source>
+        <translation>%1 的未保存更改已于 %2 自动保存，但从未正式保存（工作台意外关闭）。
+要恢复吗？（“否”丢弃自动保存；“取消”保留以后再决定。）</translation>
     </message>
 </context>
 <context>

@@ -173,10 +173,11 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     connect(m_reviewPanel, &ReviewPanel::acceptRequested, this, &MainWindow::acceptSuggestion);
     connect(m_reviewPanel, &ReviewPanel::rejectRequested, this, &MainWindow::rejectSuggestion);
     connect(m_reviewPanel, &ReviewPanel::relabelRequested, this, [this](int index) {
-        const ReviewItem &item = m_review.items()[std::size_t(index)];
+        const ReviewItem item = m_review.items()[std::size_t(index)];
         LabelPalette palette(m_dataset.vocabulary, item.suggested >= 0 ? item.suggested : item.segment.label, this);
-        if (palette.exec() == QDialog::Accepted && palette.chosenLabel() >= 0)
-            relabelReviewItem(index, palette.chosenLabel());
+        // The dialog runs an event loop: the queue may be rebuilt meanwhile, so find the item again.
+        if (palette.exec() == QDialog::Accepted && palette.chosenLabel() >= 0 && m_review.indexOf(item.key()) >= 0)
+            relabelReviewItem(m_review.indexOf(item.key()), palette.chosenLabel());
     });
     connect(m_reviewPanel, &ReviewPanel::askVlmRequested, this, [this](int index) { askVlm(m_review.items()[std::size_t(index)].stream); });
     connect(m_reviewPanel, &ReviewPanel::acceptAllRequested, this, &MainWindow::acceptAll);
@@ -204,6 +205,7 @@ void MainWindow::setAutosaveInterval(int ms)
 }
 
 int MainWindow::autosaveInterval() const { return m_autosave->interval(); }
+bool MainWindow::isAutosaveActive() const { return m_autosave->isActive(); }
 
 bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
 {
@@ -222,6 +224,7 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
     m_workspace->setDataset(m_dataset);
     m_overlays.clear();
     m_suggestions.clear();
+    m_unsavedDecisions.clear();
     m_demo = -1;
     m_stream.clear();
     m_video->clear();
@@ -260,6 +263,7 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
     const QString predictions = QDir(m_dataset.root).filePath(QStringLiteral("predictions"));
     if (QFileInfo(predictions).isDir())
         loadPredictions(predictions, nullptr, true);
+    rebuildReview(); // the old dataset's queue must not stay behind
     updateActions();
     return true;
 }
@@ -390,11 +394,9 @@ void MainWindow::activateStream(const QString &name)
             m_video->view(i)->setActive(m_dataset.demonstration(ref).streams[std::size_t(i)].name == name);
     }
     const StreamInfo &s = m_dataset.stream(ref);
-    const bool wasOpen = m_workspace->openEditor(name) != nullptr;
-    Expected<AnnotationEditor *> editor = m_workspace->editor(name);
+    Expected<AnnotationEditor *> editor = editorFor(name);
     int length = m_video->length();
     if (editor) {
-        m_undoGroup->addStack((*editor)->undoStack());
         m_undoGroup->setActiveStack((*editor)->undoStack());
         m_timeline->setGroundTruth((*editor)->model(), s.frameOffset, s.view.isEmpty() ? tr("Ground truth") : tr("Ground truth (%1)").arg(s.view));
         m_inspector->setModel((*editor)->model());
@@ -416,8 +418,17 @@ void MainWindow::activateStream(const QString &name)
     rebuildTracks();
     updatePosition();
     updateActions();
-    if (editor && !wasOpen)
+}
+
+Expected<AnnotationEditor *> MainWindow::editorFor(const QString &stream)
+{
+    const bool wasOpen = m_workspace->openEditor(stream) != nullptr;
+    Expected<AnnotationEditor *> editor = m_workspace->editor(stream);
+    if (editor && !wasOpen) {
+        m_undoGroup->addStack((*editor)->undoStack());
         offerRecovery(*editor);
+    }
+    return editor;
 }
 
 void MainWindow::rebuildTracks()
@@ -592,10 +603,12 @@ void MainWindow::refreshStatus(const QString &stream)
 
 void MainWindow::closeEvent(QCloseEvent *event)
 {
+    // Both questions first; jobs are cancelled only once the window really closes.
     if (!askAboutRunningJobs() || !askToKeepChanges(tr("Quit"))) {
         event->ignore();
         return;
     }
+    cancelJobsAndWait();
     QSettings store;
     m_settings.save(store);
     m_playback->stop();

@@ -93,6 +93,7 @@ public:
     void applySettings(const WorkbenchSettings &settings);
     void setAutosaveInterval(int ms);
     int autosaveInterval() const;
+    bool isAutosaveActive() const;
     void autosaveNow();
 
     // The playhead on the demonstration timeline, and the ground-truth segment under it.
@@ -134,6 +135,11 @@ private:
     void reloadDatasetFiles();
     bool askAboutRunningJobs();
     void rebuildReview();
+    // The editor of `stream`, opened on first use, offering an autosave of it back.
+    Expected<AnnotationEditor *> editorFor(const QString &stream);
+    // Review decisions go to annotations/review.json when their stream's annotation is saved.
+    void writeReviewDecisions(const QStringList &savedStreams);
+    void cancelJobsAndWait();
     void selectReviewItem(int index);
     void setReviewDecision(const QString &key, ReviewDecision decision, int label);
     bool pushReviewStep(int index, std::optional<int> label, Provenance source, ReviewDecision decision, const QString &text);
@@ -187,6 +193,7 @@ private:
     JobsPanel *m_jobsPanel = nullptr;
     QMenu *m_splitMenu = nullptr;
     ReviewQueue m_review;
+    ReviewQueue::DecisionChanges m_unsavedDecisions;
     ReviewPanel *m_reviewPanel = nullptr;
 };
 

@@ -183,13 +183,15 @@ void MainWindow::relabelCurrent(int label)
 
 void MainWindow::openLabelPalette()
 {
+    m_playback->stop(); // the segment shown when the palette opens is the one relabelled
     AnnotationEditor *e = currentEditor();
     const int row = currentSegment();
     if (!e || row < 0)
         return;
+    const QString stream = m_stream;
     LabelPalette palette(m_dataset.vocabulary, e->document().segments[std::size_t(row)].label, this);
-    if (palette.exec() == QDialog::Accepted && palette.chosenLabel() != LabelPalette::kNone)
-        relabelCurrent(palette.chosenLabel());
+    if (palette.exec() == QDialog::Accepted && palette.chosenLabel() != LabelPalette::kNone && stream == m_stream && currentEditor() == e)
+        reportEdit(e->relabel(row, palette.chosenLabel()));
 }
 
 void MainWindow::typeDigit(int digit)
@@ -299,6 +301,7 @@ void MainWindow::saveCurrent()
         QMessageBox::critical(this, tr("Not saved"), ok.error());
         return;
     }
+    writeReviewDecisions({m_stream});
     refreshStatus(m_stream);
     m_status->setText(tr("Saved %1").arg(QDir::toNativeSeparators(m_dataset.annotationPath(m_dataset.find(m_stream)))));
 }
@@ -307,8 +310,13 @@ void MainWindow::saveAll()
 {
     const QStringList streams = m_workspace->modifiedStreams();
     const QStringList errors = m_workspace->saveAll();
-    for (const QString &s : streams)
+    QStringList saved;
+    for (const QString &s : streams) {
         refreshStatus(s);
+        if (!m_workspace->openEditor(s)->isModified())
+            saved << s;
+    }
+    writeReviewDecisions(saved);
     if (!errors.isEmpty())
         QMessageBox::critical(this, tr("Some annotations were not saved"), errors.join(QLatin1Char('\n')));
     else
@@ -356,6 +364,7 @@ bool MainWindow::askToKeepChanges(const QString &why)
             QMessageBox::critical(this, tr("Not saved"), errors.join(QLatin1Char('\n')));
             return false; // keep the window: the changes are still only here
         }
+        writeReviewDecisions(modified);
         return true;
     }
     m_workspace->discardAllRecovery();
@@ -375,12 +384,12 @@ void MainWindow::offerRecovery(AnnotationEditor *editor)
     const QMessageBox::StandardButton answer =
         m_prompt(tr("Recover unsaved changes"),
                  tr("Unsaved changes to %1 were autosaved at %2 but never saved (the workbench closed unexpectedly).\n"
-                    "Recover them? (No discards the autosave.)")
+                    "Recover them? (No discards the autosave; Cancel keeps it for later.)")
                      .arg(editor->stream(), QLocale().toString(r.written.toLocalTime(), QLocale::ShortFormat)),
-                 QMessageBox::Yes | QMessageBox::No);
+                 QMessageBox::Yes | QMessageBox::No | QMessageBox::Cancel);
     if (answer == QMessageBox::Yes)
         reportEdit(editor->replace(r.document, tr("Recover autosaved changes")));
-    else
+    else if (answer == QMessageBox::No)
         m_workspace->discardRecovery(editor->stream());
 }
 

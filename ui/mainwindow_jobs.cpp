@@ -10,7 +10,6 @@
 #include "jobs/threadjob.h"
 #include "jobspanel.h"
 #include "ml/overlaypredictor.h"
-#include "ml/trainer.h"
 #include "settingsdialog.h"
 
 #include <QAction>
@@ -24,7 +23,6 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
-#include <QThread>
 #include <QTimer>
 #include <QTreeView>
 
@@ -134,32 +132,6 @@ QStringList MainWindow::currentDemonstrationStreams() const
     return out;
 }
 
-namespace {
-
-// The worker's part of an inference job: plain values in, overlays out.
-QString predictOverlays(const Dataset &dataset, const QString &bundle, const QStringList &streams, int threads, const JobContext *context,
-                        std::vector<StreamOverlay> *out)
-{
-    // In the workbench one core stays with the GUI thread unless the user asked for all.
-    setTorchThreads(threads > 0 ? threads : std::max(1, QThread::idealThreadCount() - 1));
-    Expected<OverlayPredictor> predictor = OverlayPredictor::load(bundle, dataset.vocabulary);
-    if (!predictor)
-        return predictor.error();
-    for (int i = 0; i < streams.size(); ++i) {
-        if (context && context->cancelled())
-            return QString();
-        if (context)
-            context->progress(double(i) / streams.size(), QCoreApplication::translate("xtas::MainWindow", "%1 (%2 of %3)").arg(streams[i]).arg(i + 1).arg(streams.size()));
-        Expected<StreamOverlay> overlay = predictor->predict(dataset, dataset.find(streams[i]));
-        if (!overlay)
-            return overlay.error();
-        out->push_back(std::move(*overlay));
-    }
-    return QString();
-}
-
-} // namespace
-
 Job *MainWindow::runInference(const QStringList &streams)
 {
     if (m_bundle.isEmpty()) {
@@ -174,10 +146,20 @@ Job *MainWindow::runInference(const QStringList &streams)
         return nullptr;
     auto results = std::make_shared<std::vector<StreamOverlay>>();
     const QString title = valid.size() == 1 ? tr("Inference on %1").arg(valid.front()) : tr("Inference on %n streams", nullptr, int(valid.size()));
-    auto *job = new ThreadJob(title, [dataset = m_dataset, bundle = m_bundle, valid, threads = m_settings.threads, results](const JobContext &context) {
-        return predictOverlays(dataset, bundle, valid, threads, &context, results.get());
+    auto *job = new ThreadJob(title, {});
+    job->setWork([dataset = m_dataset, bundle = m_bundle, valid, threads = m_settings.threads, results, cancel = job->cancelFlag()](const JobContext &context) {
+        auto done = predictOverlays(dataset, bundle, valid, threads, cancel.get(), [&context](int i, int total, const QString &stream) {
+            context.progress(double(i) / total, QCoreApplication::translate("xtas::MainWindow", "%1 (%2 of %3)").arg(stream).arg(i + 1).arg(total));
+        });
+        if (!done)
+            return done.error();
+        *results = std::move(*done);
+        return QString();
     });
-    connect(job, &Job::finished, this, [this, results, job](bool ok) {
+    // Results belong to the dataset they were computed on: dropped if another one is open now.
+    connect(job, &Job::finished, this, [this, results, job, root = m_dataset.root](bool ok) {
+        if (root != m_dataset.root)
+            return;
         // Whatever finished before a cancel is kept.
         for (StreamOverlay &o : *results) {
             o.suggestions = m_suggestions.value(o.stream);
@@ -194,14 +176,13 @@ Job *MainWindow::runInference(const QStringList &streams)
 
 bool MainWindow::runInferenceNow(const QStringList &streams, QString *error)
 {
-    std::vector<StreamOverlay> results;
-    const QString failed = predictOverlays(m_dataset, m_bundle, streams, m_settings.threads, nullptr, &results);
-    if (!failed.isEmpty()) {
+    auto results = predictOverlays(m_dataset, m_bundle, streams, m_settings.threads, nullptr, {});
+    if (!results) {
         if (error)
-            *error = failed;
+            *error = results.error();
         return false;
     }
-    for (StreamOverlay &o : results)
+    for (StreamOverlay &o : *results)
         m_overlays.insert(o.stream, std::move(o));
     rebuildTracks();
     updatePosition();
@@ -214,11 +195,15 @@ Job *MainWindow::startTraining(const QStringList &arguments, const QString &outB
     connect(job, &Job::finished, this, [this, job](bool ok) {
         if (!ok)
             return;
-        const auto answer = m_prompt(tr("Fine-tuning finished"),
-                                     tr("%1 is trained. Use it for inference now?").arg(QDir::toNativeSeparators(job->outBundle())),
-                                     QMessageBox::Yes | QMessageBox::No);
-        if (answer == QMessageBox::Yes)
-            setModelBundle(job->outBundle());
+        // Asked after the queue has started the next job, never holding it up.
+        const QString bundle = job->outBundle();
+        QTimer::singleShot(0, this, [this, bundle] {
+            const auto answer = m_prompt(tr("Fine-tuning finished"),
+                                         tr("%1 is trained. Use it for inference now?").arg(QDir::toNativeSeparators(bundle)),
+                                         QMessageBox::Yes | QMessageBox::No);
+            if (answer == QMessageBox::Yes)
+                setModelBundle(bundle);
+        });
     });
     m_jobs->enqueue(job);
     return job;
@@ -286,13 +271,17 @@ bool MainWindow::askAboutRunningJobs()
                                  QMessageBox::Yes | QMessageBox::No);
     if (answer != QMessageBox::Yes)
         return false;
+    return true;
+}
+
+void MainWindow::cancelJobsAndWait()
+{
     m_jobs->cancelAll();
     // Let children save and exit (xtas answers SIGTERM by saving), at most a few seconds.
     QElapsedTimer waited;
     waited.start();
     while (!m_jobs->unfinished().isEmpty() && waited.elapsed() < 15000)
         QApplication::processEvents(QEventLoop::AllEvents, 50);
-    return true;
 }
 
 } // namespace xtas

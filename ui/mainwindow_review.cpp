@@ -34,6 +34,8 @@ void MainWindow::rebuildReview()
     m_review = ReviewQueue::build(m_overlays, streams);
     if (auto ok = m_review.loadDecisions(reviewPath(), m_dataset.vocabulary); !ok)
         m_status->setText(ok.error());
+    for (auto it = m_unsavedDecisions.constBegin(); it != m_unsavedDecisions.constEnd(); ++it) // not saved yet
+        m_review.setDecision(it.key(), it->first, it->second, m_dataset.vocabulary);
     m_reviewPanel->setQueue(&m_review, &m_dataset);
 }
 
@@ -52,9 +54,28 @@ void MainWindow::selectReviewItem(int index)
 void MainWindow::setReviewDecision(const QString &key, ReviewDecision decision, int label)
 {
     m_review.setDecision(key, decision, label, m_dataset.vocabulary);
-    if (auto ok = m_review.saveDecisions(reviewPath(), m_dataset.vocabulary); !ok)
-        m_status->setText(ok.error());
+    m_unsavedDecisions.insert(key, {decision, label});
     m_reviewPanel->refresh();
+}
+
+void MainWindow::writeReviewDecisions(const QStringList &savedStreams)
+{
+    ReviewQueue::DecisionChanges changes;
+    for (auto it = m_unsavedDecisions.begin(); it != m_unsavedDecisions.end();) {
+        if (savedStreams.contains(ReviewQueue::streamOfKey(it.key()))) {
+            changes.insert(it.key(), *it);
+            it = m_unsavedDecisions.erase(it);
+        } else {
+            ++it;
+        }
+    }
+    if (changes.isEmpty())
+        return;
+    if (auto ok = ReviewQueue::updateDecisionsFile(reviewPath(), m_dataset.vocabulary, changes); !ok) {
+        m_status->setText(ok.error());
+        for (auto it = changes.constBegin(); it != changes.constEnd(); ++it) // try again with the next save
+            m_unsavedDecisions.insert(it.key(), *it);
+    }
 }
 
 bool MainWindow::pushReviewStep(int index, std::optional<int> label, Provenance source, ReviewDecision decision, const QString &text)
@@ -62,7 +83,7 @@ bool MainWindow::pushReviewStep(int index, std::optional<int> label, Provenance 
     if (index < 0 || index >= int(m_review.items().size()))
         return false;
     const ReviewItem item = m_review.items()[std::size_t(index)];
-    Expected<AnnotationEditor *> editor = m_workspace->editor(item.stream);
+    Expected<AnnotationEditor *> editor = editorFor(item.stream);
     if (!editor) {
         m_status->setText(editor.error());
         return false;
@@ -127,7 +148,7 @@ int MainWindow::acceptAll(AcceptRule rule)
     // ground truth where the stream has one.
     struct StreamPlan {
         QString stream;
-        std::vector<int> items;
+        QStringList keys;
         std::vector<Suggestion> suggestions;
         std::optional<double> before, after;
     };
@@ -139,7 +160,7 @@ int MainWindow::acceptAll(AcceptRule rule)
         auto plan = std::find_if(plans.begin(), plans.end(), [&](const StreamPlan &p) { return p.stream == item.stream; });
         if (plan == plans.end())
             plan = plans.insert(plans.end(), StreamPlan{item.stream, {}, {}, {}, {}});
-        plan->items.push_back(i);
+        plan->keys << item.key();
         plan->suggestions.push_back({item.segment, item.suggested, false});
     }
     QStringList lines, skipped;
@@ -180,8 +201,9 @@ int MainWindow::acceptAll(AcceptRule rule)
                                  QMessageBox::Yes | QMessageBox::No);
     if (answer != QMessageBox::Yes || kept == 0)
         return 0;
+    // The prompt ran an event loop (a job may have rebuilt the queue): items are found again by key.
     for (const StreamPlan &plan : plans) {
-        Expected<AnnotationEditor *> editor = m_workspace->editor(plan.stream);
+        Expected<AnnotationEditor *> editor = editorFor(plan.stream);
         if (!editor) {
             m_status->setText(editor.error());
             continue;
@@ -193,11 +215,14 @@ int MainWindow::acceptAll(AcceptRule rule)
         for (std::size_t k = 0; k < plan.suggestions.size(); ++k) {
             if (!plan.suggestions[k].accepted)
                 continue;
-            const ReviewItem &item = m_review.items()[std::size_t(plan.items[k])];
-            if (auto next = assignRange(doc, item.segment.start, item.segment.end, item.suggested, stamp))
+            const QString key = plan.keys[k];
+            if (m_review.indexOf(key) < 0)
+                continue;
+            const Segment &segment = plan.suggestions[k].segment;
+            if (auto next = assignRange(doc, segment.start, segment.end, plan.suggestions[k].suggested, stamp))
                 doc = std::move(*next);
-            keys << item.key();
-            labels.push_back(item.suggested);
+            keys << key;
+            labels.push_back(plan.suggestions[k].suggested);
         }
         if (keys.isEmpty())
             continue;
@@ -251,8 +276,8 @@ Job *MainWindow::askVlm(const QString &stream)
             result->push_back({r.suggestion.segment, r.suggestion.suggested, false, r.answer});
         return QString();
     });
-    connect(job, &Job::finished, this, [this, stream, result](bool ok) {
-        if (!ok)
+    connect(job, &Job::finished, this, [this, stream, result, root = m_dataset.root](bool ok) {
+        if (!ok || root != m_dataset.root)
             return;
         m_suggestions[stream] = *result;
         if (auto found = m_overlays.find(stream); found != m_overlays.end())

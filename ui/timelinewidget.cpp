@@ -78,10 +78,15 @@ void TimelineWidget::setGroundTruth(SegmentTrackModel *model, int offset, const 
                 m_selected = m_gt->rowCount() - 1;
             update();
         };
+        // An edit during a drag (a key, undo) changes the boundaries under it: the drag ends.
+        const auto rowsChanged = [this, repaint] {
+            m_dragBoundary = -1;
+            repaint();
+        };
         connect(model, &QAbstractItemModel::dataChanged, this, repaint);
-        connect(model, &QAbstractItemModel::rowsInserted, this, repaint);
-        connect(model, &QAbstractItemModel::rowsRemoved, this, repaint);
-        connect(model, &QAbstractItemModel::modelReset, this, repaint);
+        connect(model, &QAbstractItemModel::rowsInserted, this, rowsChanged);
+        connect(model, &QAbstractItemModel::rowsRemoved, this, rowsChanged);
+        connect(model, &QAbstractItemModel::modelReset, this, rowsChanged);
     }
     updateGeometry();
     update();
@@ -479,8 +484,8 @@ void TimelineWidget::mousePressEvent(QMouseEvent *event)
 void TimelineWidget::mouseMoveEvent(QMouseEvent *event)
 {
     const int x = int(event->position().x());
-    if (m_dragBoundary > 0 && !m_gt)
-        m_dragBoundary = -1; // the track went away mid-drag
+    if (m_dragBoundary > 0 && (!m_gt || m_dragBoundary >= m_gt->rowCount()))
+        m_dragBoundary = -1; // the track went away or shrank mid-drag
     if (m_dragBoundary > 0) {
         const auto &segs = m_gt->document().segments;
         const int lo = segs[std::size_t(m_dragBoundary - 1)].start + 1;
@@ -500,6 +505,8 @@ void TimelineWidget::mouseMoveEvent(QMouseEvent *event)
 void TimelineWidget::mouseReleaseEvent(QMouseEvent *event)
 {
     m_scrubbing = false;
+    if (m_dragBoundary > 0 && (!m_gt || m_dragBoundary >= m_gt->rowCount()))
+        m_dragBoundary = -1;
     if (m_dragBoundary > 0 && event->button() == Qt::LeftButton) {
         const int boundary = m_dragBoundary;
         m_dragBoundary = -1;

@@ -65,6 +65,8 @@ Expected<void> AnnotationEditor::push(Expected<AnnotationDocument> next, const Q
 
 Expected<void> AnnotationEditor::relabel(int index, int label)
 {
+    if (auto ok = checkLabel(label); !ok)
+        return ok;
     return push(relabelSegment(document(), index, label, stamp()),
                 tr("Relabel segment %1 as %2").arg(index + 1).arg(m_model->labelText(label)));
 }
@@ -90,8 +92,18 @@ Expected<void> AnnotationEditor::remove(int index)
     return push(deleteSegment(document(), index, stamp()), tr("Delete segment %1").arg(index + 1));
 }
 
+Expected<void> AnnotationEditor::checkLabel(int label) const
+{
+    // A label outside the vocabulary would be saved as an empty name: refused here.
+    if (label != kUnlabelled && (label < 0 || label >= vocabulary().size()))
+        return makeError(tr("%1: there is no class %2 (the vocabulary has %3)").arg(stream()).arg(label).arg(vocabulary().size()));
+    return {};
+}
+
 Expected<void> AnnotationEditor::assign(int start, int end, int label, Provenance source, const QString &what)
 {
+    if (auto ok = checkLabel(label); !ok)
+        return ok;
     EditStamp s = stamp();
     s.source = source;
     return push(assignRange(document(), start, end, label, s), what);

@@ -64,6 +64,7 @@ Q_SIGNALS:
 private:
     Expected<void> push(Expected<AnnotationDocument> next, const QString &text);
     EditStamp stamp() const;
+    Expected<void> checkLabel(int label) const;
 
     SegmentTrackModel *m_model;
     QUndoStack *m_undo;

@@ -16,6 +16,7 @@ void AnnotationWorkspace::setDataset(const Dataset &dataset)
     for (auto &[name, editor] : m_editors)
         delete editor;
     m_editors.clear();
+    m_written.clear();
     m_dataset = dataset;
 }
 
@@ -85,6 +86,7 @@ Expected<void> AnnotationWorkspace::save(const QString &stream)
     if (auto ok = e->save(); !ok)
         return ok;
     m_store.remove(m_dataset.root, stream);
+    m_written.remove(stream);
     return {};
 }
 
@@ -109,18 +111,26 @@ Expected<std::optional<RecoveredDocument>> AnnotationWorkspace::recovery(const Q
     return found;
 }
 
-void AnnotationWorkspace::discardRecovery(const QString &stream) { m_store.remove(m_dataset.root, stream); }
+void AnnotationWorkspace::discardRecovery(const QString &stream)
+{
+    m_store.remove(m_dataset.root, stream);
+    m_written.remove(stream);
+}
 
 QStringList AnnotationWorkspace::autosave()
 {
     QStringList errors;
     for (const auto &[name, editor] : m_editors) {
         if (!editor->isModified()) {
-            m_store.remove(m_dataset.root, name);
+            if (m_written.contains(name))
+                m_store.remove(m_dataset.root, name);
+            m_written.remove(name);
             continue;
         }
         if (auto ok = m_store.write(m_dataset.root, editor->document(), m_dataset.vocabulary); !ok)
             errors << ok.error();
+        else
+            m_written.insert(name);
     }
     return errors;
 }
@@ -128,7 +138,9 @@ QStringList AnnotationWorkspace::autosave()
 void AnnotationWorkspace::discardAllRecovery()
 {
     for (const auto &[name, editor] : m_editors)
-        m_store.remove(m_dataset.root, name);
+        if (editor->isModified() || m_written.contains(name))
+            m_store.remove(m_dataset.root, name);
+    m_written.clear();
 }
 
 } // namespace xtas

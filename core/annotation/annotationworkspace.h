@@ -10,6 +10,7 @@
 #include "data/dataset.h"
 
 #include <QObject>
+#include <QSet>
 
 #include <map>
 
@@ -41,7 +42,8 @@ public:
     // A recovery file of `stream` that differs from what the editor holds now.
     Expected<std::optional<RecoveredDocument>> recovery(const QString &stream);
     void discardRecovery(const QString &stream);
-    // Recovery files for modified editors, none for clean ones. Returns the errors.
+    // Recovery files for modified editors; removes those this session wrote for editors that are
+    // clean again (a file from an earlier session stays until the user decides). The errors.
     QStringList autosave();
     // After the user chose to discard: forget every recovery file of the open editors.
     void discardAllRecovery();
@@ -55,6 +57,7 @@ private:
     RecoveryStore m_store;
     Dataset m_dataset;
     std::map<QString, AnnotationEditor *> m_editors;
+    QSet<QString> m_written; // streams whose recovery file this session wrote
     QString m_author;
 };
 

@@ -162,4 +162,16 @@ Expected<void> ReviewQueue::loadDecisions(const QString &path, const Vocabulary 
     return {};
 }
 
+QString ReviewQueue::streamOfKey(const QString &key) { return key.left(key.lastIndexOf(QLatin1Char(':'))); }
+
+Expected<void> ReviewQueue::updateDecisionsFile(const QString &path, const Vocabulary &vocabulary, const DecisionChanges &changes)
+{
+    ReviewQueue file; // no items: everything in the file is kept as it is
+    if (auto ok = file.loadDecisions(path, vocabulary); !ok)
+        return ok;
+    for (auto it = changes.constBegin(); it != changes.constEnd(); ++it)
+        file.setDecision(it.key(), it->first, it->second, vocabulary);
+    return file.saveDecisions(path, vocabulary);
+}
+
 } // namespace xtas

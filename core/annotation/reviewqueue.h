@@ -54,6 +54,14 @@ public:
     Expected<void> saveDecisions(const QString &path, const Vocabulary &vocabulary) const;
     Expected<void> loadDecisions(const QString &path, const Vocabulary &vocabulary);
 
+    // Writes `changes` (key -> decision and final label; pending removes the entry) into the
+    // decisions file at `path`, keeping every other entry. Written when the annotations the
+    // decisions belong to are saved, so the two never disagree on disk.
+    using DecisionChanges = QHash<QString, std::pair<ReviewDecision, int>>;
+    static Expected<void> updateDecisionsFile(const QString &path, const Vocabulary &vocabulary, const DecisionChanges &changes);
+    // The stream of an item key ("stream:start-end").
+    static QString streamOfKey(const QString &key);
+
 private:
     std::vector<ReviewItem> m_items;
     QJsonObject m_other; // decisions of items not in this queue (other streams): kept on save

@@ -11,7 +11,11 @@ WorkbenchSettings WorkbenchSettings::load(QSettings &s)
     out.vlm.temperature = std::clamp(s.value(QStringLiteral("vlm/temperature"), out.vlm.temperature).toDouble(), 0.0, 2.0);
     out.vlm.timeoutMs = std::clamp(s.value(QStringLiteral("vlm/timeoutMs"), out.vlm.timeoutMs).toInt(), 1000, 3600000);
     out.threads = std::clamp(s.value(QStringLiteral("threads"), 0).toInt(), 0, 1024);
-    out.autosaveSeconds = std::clamp(s.value(QStringLiteral("autosaveSeconds"), out.autosaveSeconds).toInt(), 0, 3600);
+    // A damaged value falls back to the default rather than silently turning autosave off.
+    bool ok = false;
+    const int autosave = s.value(QStringLiteral("autosaveSeconds"), out.autosaveSeconds).toInt(&ok);
+    if (ok && autosave >= 0 && autosave <= 3600)
+        out.autosaveSeconds = autosave;
     out.language = s.value(QStringLiteral("language")).toString();
     out.modelBundle = s.value(QStringLiteral("modelBundle")).toString();
     out.backbone = s.value(QStringLiteral("backbone")).toString();

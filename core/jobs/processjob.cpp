@@ -31,8 +31,11 @@ void ProcessJob::run()
     connect(m_process, &QProcess::finished, this, [this](int code, QProcess::ExitStatus status) {
         readLines(QProcess::StandardOutput);
         readLines(QProcess::StandardError);
+        flushPartialLines();
         m_exitCode = status == QProcess::NormalExit ? code : -1;
-        if (m_cancelRequested)
+        // A cancel counts only when the child ended because of it (xtas exits 130 on SIGTERM; a
+        // kill after the grace period is a crash); a run that finished or failed meanwhile says so.
+        if (m_cancelRequested && (code == 130 || status == QProcess::CrashExit))
             finish(State::Cancelled);
         else if (status == QProcess::CrashExit)
             finish(State::Failed, tr("%1 crashed%2").arg(QFileInfo(m_program).fileName(), m_lastError.isEmpty() ? QString() : QStringLiteral(": ") + m_lastError));
@@ -61,6 +64,21 @@ void ProcessJob::readLines(QProcess::ProcessChannel channel)
         appendLog(line);
         // xtas prints its errors as "xtas COMMAND: message".
         if (channel == QProcess::StandardError && line.startsWith(QLatin1String("xtas ")) && line.contains(QLatin1String(": ")))
+            m_lastError = line;
+        onLine(line);
+    }
+}
+
+void ProcessJob::flushPartialLines()
+{
+    // A last line without a newline (an error printed just before exiting) still counts.
+    for (int c = 0; c < 2; ++c) {
+        const QString line = QString::fromUtf8(m_partial[c]).trimmed();
+        m_partial[c].clear();
+        if (line.isEmpty())
+            continue;
+        appendLog(line);
+        if (c == 1 && line.startsWith(QLatin1String("xtas ")) && line.contains(QLatin1String(": ")))
             m_lastError = line;
         onLine(line);
     }

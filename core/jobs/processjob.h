@@ -29,6 +29,7 @@ protected:
 
 private:
     void readLines(QProcess::ProcessChannel channel);
+    void flushPartialLines();
 
     QString m_program;
     QStringList m_arguments;

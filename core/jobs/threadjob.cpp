@@ -1,14 +1,15 @@
 #include "jobs/threadjob.h"
 
-#include <QPointer>
+#include <QCoreApplication>
 #include <QThread>
 
 namespace xtas {
 
+// Delivered through the application object, which outlives every job, to the GUI thread, where
+// the QPointer (made on the GUI thread while the job was alive) says whether the job still exists.
 void JobContext::progress(double fraction, const QString &status) const
 {
-    QPointer<ThreadJob> job(m_job);
-    QMetaObject::invokeMethod(m_job, [job, fraction, status] {
+    QMetaObject::invokeMethod(QCoreApplication::instance(), [job = m_job, fraction, status] {
         if (job)
             job->setProgress(fraction, status);
     }, Qt::QueuedConnection);
@@ -16,8 +17,7 @@ void JobContext::progress(double fraction, const QString &status) const
 
 void JobContext::log(const QString &line) const
 {
-    QPointer<ThreadJob> job(m_job);
-    QMetaObject::invokeMethod(m_job, [job, line] {
+    QMetaObject::invokeMethod(QCoreApplication::instance(), [job = m_job, line] {
         if (job)
             job->appendLog(line);
     }, Qt::QueuedConnection);
@@ -30,12 +30,18 @@ ThreadJob::ThreadJob(QString title, Work work, QObject *parent)
 
 ThreadJob::~ThreadJob()
 {
-    // The work may hold references to this job's context: let it end first.
-    if (m_thread) {
-        m_cancel->store(true);
-        m_thread->wait();
+    if (!m_thread)
+        return;
+    // Ask the work to stop and give it a moment. Work that cannot stop soon (a network request
+    // without a cancel point) is left to finish on its own: it holds only copies and shared
+    // state, and its thread object deletes itself when it ends.
+    m_cancel->store(true);
+    if (m_thread->wait(3000)) {
         delete m_thread;
+        return;
     }
+    m_thread->disconnect(this);
+    connect(m_thread, &QThread::finished, m_thread, &QObject::deleteLater);
 }
 
 void ThreadJob::cancel()

@@ -6,6 +6,8 @@
 
 #include "jobs/job.h"
 
+#include <QPointer>
+
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -13,6 +15,8 @@
 class QThread;
 
 namespace xtas {
+
+class ThreadJob;
 
 class JobContext {
 public:
@@ -23,7 +27,7 @@ public:
 
 private:
     friend class ThreadJob;
-    class ThreadJob *m_job = nullptr;
+    QPointer<ThreadJob> m_job;
     std::shared_ptr<std::atomic<bool>> m_cancel;
 };
 
@@ -34,8 +38,11 @@ public:
     ThreadJob(QString title, Work work, QObject *parent = nullptr);
     ~ThreadJob() override;
     void cancel() override;
-    // The cancel flag the work sees (for APIs that take a std::atomic<bool>*).
-    std::atomic<bool> *cancelFlag() const { return m_cancel.get(); }
+    // The cancel flag the work sees (for APIs that take a std::atomic<bool>*); shared, so it
+    // stays valid for the work even after the job is gone.
+    std::shared_ptr<std::atomic<bool>> cancelFlag() const { return m_cancel; }
+    // Sets the work of a job made without one (so the work can capture cancelFlag()).
+    void setWork(Work work) { m_work = std::move(work); }
 
 protected:
     void run() override;

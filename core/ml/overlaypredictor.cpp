@@ -1,6 +1,9 @@
 #include "ml/overlaypredictor.h"
 
+#include "ml/trainer.h"
 #include "uncertainty/calibratedframes.h"
+
+#include <QThread>
 
 namespace xtas {
 
@@ -44,6 +47,31 @@ Expected<StreamOverlay> OverlayPredictor::predict(const Dataset &dataset, Stream
     out.sets = frames.sets;
     out.setProbabilities(frames.probabilities);
     out.flags = flagSegments(out.prediction, out.confidence, flags);
+    return out;
+}
+
+Expected<std::vector<StreamOverlay>> predictOverlays(const Dataset &dataset, const QString &bundleFolder, const QStringList &streams,
+                                                     int threads, const std::atomic<bool> *cancel,
+                                                     const std::function<void(int index, int total, const QString &stream)> &progress)
+{
+    setTorchThreads(threads > 0 ? threads : std::max(1, QThread::idealThreadCount() - 1));
+    Expected<OverlayPredictor> predictor = OverlayPredictor::load(bundleFolder, dataset.vocabulary);
+    if (!predictor)
+        return makeError(predictor.error());
+    std::vector<StreamOverlay> out;
+    for (int i = 0; i < streams.size(); ++i) {
+        if (cancel && cancel->load())
+            break;
+        const StreamRef ref = dataset.find(streams[i]);
+        if (!ref.isValid())
+            return makeError(QStringLiteral("%1: no stream named %2").arg(dataset.root, streams[i]));
+        if (progress)
+            progress(i, int(streams.size()), streams[i]);
+        Expected<StreamOverlay> overlay = predictor->predict(dataset, ref);
+        if (!overlay)
+            return makeError(overlay.error());
+        out.push_back(std::move(*overlay));
+    }
     return out;
 }
 

@@ -8,7 +8,10 @@
 #include "ml/segmenter.h"
 #include "uncertainty/conformal.h"
 
+#include <atomic>
+#include <functional>
 #include <optional>
+#include <vector>
 
 namespace xtas {
 
@@ -29,5 +32,12 @@ private:
     double m_temperature = 1.0;
     std::optional<ConformalThresholds> m_thresholds;
 };
+
+// The overlays of `streams` (by name) with the bundle at `bundleFolder`, for a background job:
+// stops between streams once `cancel` is true (returning those done), reports each stream before
+// it starts. `threads` <= 0 leaves one core to the caller's GUI thread.
+Expected<std::vector<StreamOverlay>> predictOverlays(const Dataset &dataset, const QString &bundleFolder, const QStringList &streams,
+                                                     int threads, const std::atomic<bool> *cancel,
+                                                     const std::function<void(int index, int total, const QString &stream)> &progress);
 
 } // namespace xtas
