@@ -3,6 +3,7 @@
 // undo steps that write the ground truth (provenance vlm) and persist; accept-all shows the Edit
 // change; the VLM is asked in the background; fine-tuning runs the real `xtas train` child.
 #include "finetunedialog.h"
+#include "ml/backboneprobe.h"
 #include "jobs/jobqueue.h"
 #include "jobs/processjob.h"
 #include "jobspanel.h"
@@ -326,6 +327,56 @@ private Q_SLOTS:
         m_answer = QMessageBox::Yes;
         QVERIFY(w->close());
         QCOMPARE(job->state(), Job::State::Cancelled);
+    }
+
+    // Streams without features get them from a background `xtas extract`, then run inference.
+    void extractsMissingFeaturesThenInfers()
+    {
+        const QString ds = m_dir.filePath(QStringLiteral("nofeatures"));
+        QVERIFY(xtas::test::copyTree(m_sample, ds));
+        QVERIFY(QFile::remove(QDir(ds).filePath(QStringLiteral("features/robot_001_left.npy"))));
+        const QString manifest = QDir(ds).filePath(QStringLiteral("dataset.json"));
+        QJsonObject root = QJsonDocument::fromJson(xtas::test::readFile(manifest)).object();
+        QJsonArray demos = root.value(QStringLiteral("demonstrations")).toArray();
+        for (int d = 0; d < demos.size(); ++d) {
+            QJsonObject demo = demos[d].toObject();
+            QJsonArray streams = demo.value(QStringLiteral("streams")).toArray();
+            for (int i = 0; i < streams.size(); ++i) {
+                QJsonObject st = streams[i].toObject();
+                if (st.value(QStringLiteral("name")).toString() == QLatin1String("robot_001_left"))
+                    st.remove(QStringLiteral("features"));
+                streams[i] = st;
+            }
+            demo.insert(QStringLiteral("streams"), streams);
+            demos[d] = demo;
+        }
+        root.insert(QStringLiteral("demonstrations"), demos);
+        xtas::test::writeFile(manifest, QJsonDocument(root).toJson());
+        // A stand-in backbone: 192 numbers per clip (the channel means, repeated).
+        const QString backbone = m_dir.filePath(QStringLiteral("standin.pt"));
+        QVERIFY(probe::saveScriptModule(backbone, QStringLiteral("def forward(self, x):\n    return x.mean(dim=[2, 3, 4]).repeat(1, 64)\n")).ok());
+
+        auto w = std::make_unique<MainWindow>(QString(), nullptr, RecoveryStore(m_dir.filePath(QStringLiteral("recovery"))));
+        w->setPrompt([](const QString &, const QString &, QMessageBox::StandardButtons) { return QMessageBox::Discard; });
+        QString error;
+        QVERIFY2(w->openDataset(ds, &error, true), qPrintable(error));
+        QVERIFY(w->selectStream(QStringLiteral("robot_001_left")));
+        Job *before = w->runInference({QStringLiteral("robot_001_left")});
+        QTRY_VERIFY_WITH_TIMEOUT(before->isFinished(), 60000);
+        QCOMPARE(before->state(), Job::State::Failed);
+        QVERIFY2(before->error().contains(QStringLiteral("no features")), qPrintable(before->error()));
+
+        Job *extract = w->startFeatureExtraction(backbone);
+        QTRY_VERIFY_WITH_TIMEOUT(extract->isFinished(), 300000);
+        QVERIFY2(extract->state() == Job::State::Succeeded, qPrintable(extract->log().join(QLatin1Char('\n'))));
+        const StreamInfo &s = w->dataset().stream(w->dataset().find(QStringLiteral("robot_001_left")));
+        QVERIFY(!s.features.isEmpty());
+        auto features = w->dataset().loadFeatures(w->dataset().find(QStringLiteral("robot_001_left")));
+        QVERIFY2(features.ok(), qPrintable(features.error()));
+        QCOMPARE(features->rows(), 192);
+        QCOMPARE(features->cols(), 699); // the frame count the labels use
+        QCOMPARE(w->currentStream(), QStringLiteral("robot_001_left"));
+        infer(*w, {QStringLiteral("robot_001_left")});
     }
 
     void settingsDialogEditsEverySetting()

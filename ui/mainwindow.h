@@ -72,6 +72,9 @@ public:
     // The same, synchronously (for --screenshot): false with the error when it fails.
     bool runInferenceNow(const QStringList &streams, QString *error);
     QStringList currentDemonstrationStreams() const;
+    // Queues `xtas extract --backbone FILE --data DATASET` (fills missing features); the
+    // dataset's new feature files are taken over when it finishes.
+    Job *startFeatureExtraction(const QString &backbone);
     // Queues `xtas train ARGS` (the fine-tuning dialog's arguments).
     Job *startTraining(const QStringList &arguments, const QString &outBundle);
     JobQueue *jobs() const { return m_jobs; }

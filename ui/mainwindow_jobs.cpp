@@ -226,16 +226,22 @@ void MainWindow::openExtractDialog()
                                                           m_settings.backbone, tr("TorchScript (*.pt)"));
     if (backbone.isEmpty())
         return;
+    startFeatureExtraction(backbone);
+}
+
+Job *MainWindow::startFeatureExtraction(const QString &backbone)
+{
     m_settings.backbone = backbone;
     QStringList args{QStringLiteral("extract"), QStringLiteral("--backbone"), backbone, QStringLiteral("--data"), m_dataset.root};
     if (m_settings.threads > 0)
         args << QStringLiteral("--threads") << QString::number(m_settings.threads);
     auto *job = new ProcessJob(tr("Extract features"), xtasProgram(), args);
-    connect(job, &Job::finished, this, [this](bool ok) {
-        if (ok)
+    connect(job, &Job::finished, this, [this, root = m_dataset.root](bool ok) {
+        if (ok && root == m_dataset.root)
             reloadDatasetFiles();
     });
     m_jobs->enqueue(job);
+    return job;
 }
 
 void MainWindow::reloadDatasetFiles()
