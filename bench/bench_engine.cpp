@@ -3,6 +3,7 @@
 // 4 x 14 layers x 64 maps) and inference (ms per 10k frames). Also the project's batched training
 // (4 videos per step, masked), which changes the optimisation trajectory and is an option.
 // Run: build/release/bench/bench_engine [THREADS] [VIDEOS] [FRAMES]
+#include "benchutil.h"
 #include "common/random.h"
 #include "data/npy.h"
 #include "ml/segmenter.h"
@@ -22,15 +23,7 @@ using namespace xtas;
 
 namespace {
 
-QString cpuModel()
-{
-    QFile f(QStringLiteral("/proc/cpuinfo"));
-    if (f.open(QIODevice::ReadOnly))
-        for (const QByteArray &line : f.readAll().split('\n'))
-            if (line.startsWith("model name"))
-                return QString::fromUtf8(line.mid(line.indexOf(':') + 1).trimmed());
-    return QStringLiteral("unknown CPU");
-}
+using bench::cpuModel;
 
 FloatMatrix features(int D, int T, Rng &rng)
 {

@@ -5,6 +5,7 @@
 // (bench/x3d_standin.py: the real architecture with random weights), as measured.
 // Run: build/release/bench/bench_extract [THREADS] [FRAMES] [BACKBONE.pt [CLIPS [BATCHES]]]
 //      e.g. bench_extract 2 300 /tmp/x3d_standin.pt 24 1,2,4,8
+#include "benchutil.h"
 #include "media/clipsampler.h"
 #include "ml/backboneprobe.h"
 #include "ml/featureextractor.h"
@@ -25,15 +26,7 @@ using namespace xtas;
 
 namespace {
 
-QString cpuModel()
-{
-    QFile f(QStringLiteral("/proc/cpuinfo"));
-    if (f.open(QIODevice::ReadOnly))
-        for (const QByteArray &line : f.readAll().split('\n'))
-            if (line.startsWith("model name"))
-                return QString::fromUtf8(line.mid(line.indexOf(':') + 1).trimmed());
-    return QStringLiteral("unknown CPU");
-}
+using bench::cpuModel;
 
 // 640x480 (the robot wrist cameras), 30 fps, H.264: moving shapes over a gradient.
 bool writeVideo(const QString &path, int frames)
