@@ -18,6 +18,7 @@ add_executable(xtas
   xtas/cmd_anticipate.cpp
   xtas/cmd_live.cpp
   xtas/cmd_import.cpp
+  xtas/cmd_exchange.cpp
 )
 target_link_libraries(xtas PRIVATE xtas_ml)
 target_compile_definitions(xtas PRIVATE XTAS_VERSION="${PROJECT_VERSION}")

@@ -15,6 +15,10 @@ add_library(xtas_core STATIC
   data/annotationdocument.h data/annotationdocument.cpp
   data/validator.h data/validator.cpp
   data/segmentcsvimport.h data/segmentcsvimport.cpp
+  interchange/labeltrack.h interchange/labeltrack.cpp
+  interchange/eaffile.h interchange/eaffile.cpp
+  interchange/segmenttables.h interchange/segmenttables.cpp
+  interchange/streamtracks.h interchange/streamtracks.cpp
   annotation/segmentedits.h annotation/segmentedits.cpp
   annotation/segmenttrackmodel.h annotation/segmenttrackmodel.cpp
   annotation/annotationeditor.h annotation/annotationeditor.cpp

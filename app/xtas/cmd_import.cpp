@@ -19,9 +19,14 @@ QStringList commaList(const QString &text)
 
 int runImport(const QStringList &args)
 {
+    // One stream's track from another annotation tool: its own options (cmd_exchange.cpp).
+    const QString kind = args.value(1);
+    if (kind == QLatin1String("eaf") || kind == QLatin1String("csv") || kind == QLatin1String("labelstudio"))
+        return runImportTrack(args);
     QCommandLineParser parser;
     parser.setApplicationDescription(QStringLiteral(
         "xtas import segments --csv FILE... --fps F --label COL[,COL...] --split NAME --out DS [options]\n"
+        "(xtas import eaf|csv|labelstudio --help: one stream's track from ELAN, a CSV or Label Studio.)\n"
         "Imports CSV files of segments, one demonstration (one stream, named after the file) per file, into a dataset\n"
         "folder: groundTruth/<stream>.txt (one label per frame), mapping.txt of every label met and dataset.json with the\n"
         "split. Frames no segment covers get the background label. Rows whose --mistake column holds one of\n"
@@ -53,7 +58,7 @@ int runImport(const QStringList &args)
         return *code;
     const QStringList positional = parser.positionalArguments();
     if (positional.isEmpty() || positional.front() != QLatin1String("segments"))
-        return usageError(parser, cmd, QStringLiteral("expected the kind \"segments\""));
+        return usageError(parser, cmd, QStringLiteral("expected the kind segments, eaf, csv or labelstudio"));
     if (auto code = requireOptions(parser, cmd, {QStringLiteral("csv"), QStringLiteral("fps"), QStringLiteral("label"),
                                                  QStringLiteral("split"), QStringLiteral("out")}))
         return *code;

@@ -23,5 +23,7 @@ int runMistakes(const QStringList &args);
 int runAnticipate(const QStringList &args);
 int runLive(const QStringList &args);
 int runImport(const QStringList &args);
+int runImportTrack(const QStringList &args);
+int runExport(const QStringList &args);
 
 } // namespace xtas::cli
