@@ -19,6 +19,7 @@ add_executable(xtas
   xtas/cmd_live.cpp
   xtas/cmd_import.cpp
   xtas/cmd_exchange.cpp
+  xtas/cmd_agree.cpp
 )
 target_link_libraries(xtas PRIVATE xtas_ml)
 target_compile_definitions(xtas PRIVATE XTAS_VERSION="${PROJECT_VERSION}")

@@ -34,6 +34,7 @@ add_library(xtas_core STATIC
   app/workbenchsettings.h app/workbenchsettings.cpp
   eval/metrics.h eval/metrics.cpp
   eval/folderscoring.h eval/folderscoring.cpp
+  eval/agreement.h eval/agreement.cpp
   eval/seedstats.h
   uncertainty/temperaturescaling.h uncertainty/temperaturescaling.cpp
   uncertainty/conformal.h uncertainty/conformal.cpp

@@ -22,7 +22,7 @@ set(XTAS_CORE_TESTS
   test_segments test_vocabulary test_labelfile test_npy test_dataset test_annotationdocument
   test_annotationeditor test_validator test_synth test_scenerenderer test_videoframereader
   test_metrics test_intent test_anticipation test_uncertainty test_vlm test_vlmclient test_vlmcorrection
-  test_interchange)
+  test_interchange test_agreement)
 
 xtas_add_test(test_segments SOURCES test_segments.cpp LIBS xtas_core)
 xtas_add_test(test_vocabulary SOURCES test_vocabulary.cpp LIBS xtas_core)
@@ -43,6 +43,7 @@ xtas_add_test(test_anticipation SOURCES test_anticipation.cpp LIBS xtas_core)
 xtas_add_test(test_cli_intent SOURCES test_cli_intent.cpp LIBS xtas_core)
 add_dependencies(test_cli_intent xtas)
 xtas_add_test(test_interchange SOURCES test_interchange.cpp LIBS xtas_core)
+xtas_add_test(test_agreement SOURCES test_agreement.cpp LIBS xtas_core)
 xtas_add_test(test_cli_exchange SOURCES test_cli_exchange.cpp LIBS xtas_core)
 add_dependencies(test_cli_exchange xtas)
 xtas_add_test(test_segmentimport SOURCES test_segmentimport.cpp LIBS xtas_core)

@@ -1,6 +1,7 @@
 // xtas export / import eaf|csv|labelstudio end to end: a stream's ground truth leaves for another
 // tool and comes back as the same labels, on the bundled sample and on real GTEA ground truth;
-// predictions and VLM suggestions as extra tiers; usage and input errors with their exit codes.
+// predictions and VLM suggestions as extra tiers; xtas agree's output; usage and input errors with
+// their exit codes.
 #include "data/annotationdocument.h"
 #include "data/dataset.h"
 #include "interchange/eaffile.h"
@@ -132,6 +133,40 @@ private Q_SLOTS:
             lint.waitForFinished(-1);
             QVERIFY2(lint.exitCode() == 0, lint.readAll().constData());
         }
+    }
+
+    void agreeCommandLine()
+    {
+        QTemporaryDir dir;
+        const QString a = dir.filePath(QStringLiteral("a")), b = dir.filePath(QStringLiteral("b"));
+        QVERIFY(test::copyTree(kSample + QStringLiteral("/groundTruth"), a));
+        QVERIFY(test::copyTree(kSample + QStringLiteral("/groundTruth"), b));
+        // b relabels the first 100 frames of one stream "idle".
+        QFile f(b + QStringLiteral("/hand_001.txt"));
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QByteArrayList lines = f.readAll().split('\n');
+        f.close();
+        for (int i = 0; i < 100; ++i)
+            lines[i] = "idle";
+        test::writeFile(b + QStringLiteral("/hand_001.txt"), lines.join('\n'));
+        const test::Run run = runXtas({QStringLiteral("agree"), QStringLiteral("--a"), a, QStringLiteral("--b"), b,
+                                       QStringLiteral("--mapping"), kSample + QStringLiteral("/mapping.txt"), QStringLiteral("--json")});
+        QVERIFY2(run.code == 0, qPrintable(run.err));
+        const QJsonObject o = QJsonDocument::fromJson(run.out.toUtf8()).object();
+        for (const QString &key : {QStringLiteral("acc"), QStringLiteral("kappa"), QStringLiteral("edit"), QStringLiteral("f1_10"),
+                                   QStringLiteral("f1_25"), QStringLiteral("f1_50"), QStringLiteral("per_class"), QStringLiteral("streams")})
+            QVERIFY2(o.contains(key), qPrintable(key));
+        QVERIFY(o[QStringLiteral("kappa")].toDouble() < 1.0 && o[QStringLiteral("kappa")].toDouble() > 0.9);
+        const QJsonObject streams = o[QStringLiteral("streams")].toObject();
+        QCOMPARE(streams[QStringLiteral("robot_001_left")].toObject()[QStringLiteral("kappa")].toDouble(), 1.0);
+        QVERIFY(streams[QStringLiteral("hand_001")].toObject()[QStringLiteral("acc")].toDouble() < 100.0);
+        QVERIFY(o[QStringLiteral("per_class")].toObject()[QStringLiteral("idle")].toObject()[QStringLiteral("frames_b")].toInt() >
+                o[QStringLiteral("per_class")].toObject()[QStringLiteral("idle")].toObject()[QStringLiteral("frames_a")].toInt());
+        const test::Run table = runXtas({QStringLiteral("agree"), QStringLiteral("--a"), a, QStringLiteral("--b"), b});
+        QCOMPARE(table.code, 0);
+        QVERIFY(table.out.contains(QStringLiteral("kappa")));
+        QCOMPARE(runXtas({QStringLiteral("agree"), QStringLiteral("--a"), a}).code, 2);
+        QCOMPARE(runXtas({QStringLiteral("agree"), QStringLiteral("--a"), a, QStringLiteral("--b"), dir.filePath(QStringLiteral("none"))}).code, 1);
     }
 
     void errorsAndUsage()

@@ -25,5 +25,6 @@ int runLive(const QStringList &args);
 int runImport(const QStringList &args);
 int runImportTrack(const QStringList &args);
 int runExport(const QStringList &args);
+int runAgree(const QStringList &args);
 
 } // namespace xtas::cli

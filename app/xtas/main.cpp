@@ -38,6 +38,7 @@ int main(int argc, char **argv)
         {QStringLiteral("export"), {xtas::cli::runExport, QStringLiteral("write a stream's tracks for ELAN (.eaf), as CSV or for Label Studio")}},
         {QStringLiteral("live"), {xtas::cli::runLive, QStringLiteral("run a stream frame by frame: action, next action, step, alerts as JSON lines")}},
         {QStringLiteral("mistakes"), {xtas::cli::runMistakes, QStringLiteral("find skipped, repeated, out-of-order and unusual steps; score them against truth")}},
+        {QStringLiteral("agree"), {xtas::cli::runAgree, QStringLiteral("inter-annotator agreement of two label folders: accuracy, kappa, Edit, F1, per class")}},
         {QStringLiteral("score"), {xtas::cli::runScore, QStringLiteral("score prediction files against ground truth (MS-TCN metrics)")}},
     };
     const QStringList args = QCoreApplication::arguments();
