@@ -48,3 +48,31 @@ endif()
 if(XTAS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Installation and the Debian package (README "Install"): `cmake --install build/release --prefix DIR`
+# and `cd build/release && cpack -G DEB` lay out the same tree; app/ installs the programs, the
+# sample and the translations, this adds what makes the workbench appear in a desktop's menu.
+include(GNUInstallDirs)
+install(FILES resources/xtas-workbench.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+# The desktop entry's Icon=xtas resolves through the hicolor theme: scalable SVG, PNG at its real size.
+install(FILES resources/icons/xtas.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+install(FILES resources/icons/xtas.png DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/64x64/apps)
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME xtas)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_CONTACT "XTAS maintainers <maintainers@users.noreply.xtasworkbench.example>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+string(CONCAT CPACK_PACKAGE_DESCRIPTION
+       "The xtas command line (train, predict, score, calibrate, conformal\n"
+       "prediction, VLM correction, import and export) and the xtas-workbench\n"
+       "desktop program for annotating, auditing and correcting action\n"
+       "segmentations, with a small sample dataset.")
+# The package owns /usr; a plain `cmake --install` keeps CMAKE_INSTALL_PREFIX (/usr/local unless --prefix).
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON) # as dh_strip would: Debian ships programs without their symbol tables
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+# Depends from the linked libraries (dpkg-shlibdeps): Qt 6, OpenCV, LibTorch as Debian packages them.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+include(CPack)

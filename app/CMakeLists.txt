@@ -30,6 +30,7 @@ target_link_libraries(xtas-workbench PRIVATE xtas_ui)
 target_compile_definitions(xtas-workbench PRIVATE XTAS_VERSION="${PROJECT_VERSION}" XTAS_SAMPLE_DIR="${XTAS_SAMPLE_DIR}")
 target_compile_options(xtas-workbench PRIVATE ${XTAS_WARNING_FLAGS})
 
+# Fixed paths, not GNUInstallDirs: workbench/main.cpp finds the sample at <bindir>/../share/xtas/samples.
 install(TARGETS xtas xtas-workbench RUNTIME DESTINATION bin)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/samples/toycar DESTINATION share/xtas/samples)
 
@@ -43,3 +44,5 @@ qt_add_lupdate(xtas-workbench TS_FILES ${XTAS_TS_FILES} SOURCES ${XTAS_TR_SOURCE
 qt_add_lrelease(xtas-workbench TS_FILES ${XTAS_TS_FILES} QM_FILES_OUTPUT_VARIABLE XTAS_QM_FILES)
 qt_add_resources(xtas-workbench xtas_translations PREFIX /i18n BASE ${CMAKE_CURRENT_BINARY_DIR} FILES ${XTAS_QM_FILES})
 set(XTAS_QM_FILES ${XTAS_QM_FILES} PARENT_SCOPE)
+# The program reads the embedded copies (:/i18n); the files are installed too so the package ships them visibly.
+install(FILES ${XTAS_QM_FILES} DESTINATION share/xtas/translations)

@@ -80,3 +80,4 @@ add_dependencies(test_translations xtas-workbench)
 
 set_tests_properties(${XTAS_CORE_TESTS} PROPERTIES LABELS core)
 add_custom_target(core_tests DEPENDS ${XTAS_CORE_TESTS})
+add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${PROJECT_VERSION})

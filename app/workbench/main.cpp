@@ -52,6 +52,8 @@ int main(int argc, char **argv)
     QApplication app(argc, argv);
     QApplication::setApplicationName(QStringLiteral("XTAS Workbench"));
     QApplication::setOrganizationName(QStringLiteral("XTAS"));
+    // Ties the window to its menu entry (Wayland shells take the icon and name from it).
+    QGuiApplication::setDesktopFileName(QStringLiteral("xtas-workbench"));
     QApplication::setApplicationVersion(QStringLiteral(XTAS_VERSION));
 
     QCommandLineParser parser;
