@@ -4,9 +4,6 @@
 #include "commands.h"
 
 #include "common/atomicfile.h"
-#include "common/textio.h"
-#include "interchange/eaffile.h"
-#include "interchange/segmenttables.h"
 #include "interchange/streamtracks.h"
 
 #include <QDateTime>
@@ -17,8 +14,6 @@
 namespace xtas::cli {
 
 namespace {
-
-const QStringList kFormats{QStringLiteral("eaf"), QStringLiteral("csv"), QStringLiteral("labelstudio")};
 
 struct OpenedStream {
     Dataset dataset;
@@ -87,7 +82,7 @@ int runExport(const QStringList &args)
     if (auto code = parseArguments(parser, args, cmd))
         return *code;
     const QString format = parser.positionalArguments().value(0);
-    if (!kFormats.contains(format))
+    if (!trackFormatNamed(format))
         return usageError(parser, cmd, QStringLiteral("expected the format eaf, csv or labelstudio, got \"%1\"").arg(format));
     if (auto code = requireOptions(parser, cmd, {QStringLiteral("data"), QStringLiteral("stream"), QStringLiteral("out")}))
         return *code;
@@ -128,28 +123,10 @@ int runExport(const QStringList &args)
         return failed(cmd, tracks.error());
 
     const QString outPath = parser.value(QStringLiteral("out"));
-    const QString video = info.video.isEmpty() ? QString() : ds.absolutePath(info.video);
-    QByteArray bytes;
-    if (format == QLatin1String("eaf")) {
-        EafExport eaf;
-        eaf.author = parser.isSet(QStringLiteral("author")) ? parser.value(QStringLiteral("author")) : userName();
-        eaf.date = QDateTime::currentDateTimeUtc();
-        if (!video.isEmpty()) {
-            eaf.mediaUrl = QUrl::fromLocalFile(video).toString();
-            // ELAN's form: "./x.mp4" beside the .eaf, "../videos/x.mp4" elsewhere.
-            const QString relative = QDir(QFileInfo(outPath).absolutePath()).relativeFilePath(video);
-            eaf.relativeMediaUrl = relative.startsWith(QLatin1String("..")) ? relative : QStringLiteral("./") + relative;
-        }
-        eaf.fps = info.fps;
-        eaf.vocabulary = ds.vocabulary;
-        eaf.classTiers = tracks->classTiers;
-        eaf.noteTiers = tracks->noteTiers;
-        bytes = writeEaf(eaf);
-    } else {
-        const LabelTrack &track = tracks->classTiers.empty() ? tracks->noteTiers.front() : tracks->classTiers.front();
-        bytes = format == QLatin1String("csv") ? writeTrackCsv(track)
-                                               : writeLabelStudioTasks(track, video.isEmpty() ? info.name : QUrl::fromLocalFile(video).toString());
-    }
+    TrackFileOptions fileOptions;
+    fileOptions.author = parser.isSet(QStringLiteral("author")) ? parser.value(QStringLiteral("author")) : userName();
+    fileOptions.date = QDateTime::currentDateTimeUtc();
+    const QByteArray bytes = formatStreamTracks(ds, opened->ref, *tracks, *trackFormatNamed(format), outPath, fileOptions);
     if (auto written = writeFileAtomically(outPath, bytes); !written)
         return failed(cmd, written.error());
     int spans = 0;
@@ -221,24 +198,13 @@ int runImportTrack(const QStringList &args)
         if (request.options.gapLabel < 0)
             return usageError(parser, cmd, QStringLiteral("--gap-label: \"%1\" is not a class of %2").arg(gapName, ds.root));
     }
-    auto bytes = readWholeFile(request.fileName);
-    if (!bytes)
-        return failed(cmd, bytes.error());
-    Expected<LabelTrack> track = makeError(QString());
-    if (format == QLatin1String("eaf")) {
-        auto tiers = parseEaf(*bytes, request.fileName);
-        if (!tiers)
-            return failed(cmd, tiers.error());
-        track = eafTierTrack(*tiers, parser.value(QStringLiteral("tier")), info.fps, request.fileName);
-    } else {
-        track = format == QLatin1String("csv") ? parseTrackCsv(*bytes, request.fileName)
-                                               : parseLabelStudio(*bytes, request.fileName, choice);
-    }
+    TrackReadOptions readOptions;
+    readOptions.tier = parser.value(QStringLiteral("tier"));
+    readOptions.choice = choice;
+    auto track = readTrackFile(request.fileName, *trackFormatNamed(format), info.fps, readOptions);
     if (!track)
         return failed(cmd, track.error());
     request.track = std::move(*track);
-    if (request.track.name.isEmpty())
-        request.track.name = QFileInfo(request.fileName).fileName();
     auto report = importStreamTrack(ds, opened->ref, request);
     if (!report)
         return failed(cmd, report.error());

@@ -89,9 +89,9 @@ bool isAnnotationDocument(const QString &path)
     return bytes && QJsonDocument::fromJson(*bytes).object().value(QStringLiteral("schema")).toString() == QLatin1String("xtas-annotation");
 }
 
-// Stream name -> file: "x.txt", "x" (results form) or an annotation document "x.json" (which wins:
-// it is the newer work of the same annotator). Other files (review.json, logits) are not labels.
-Expected<std::map<QString, QString>> labelFiles(const QString &dir)
+} // namespace
+
+Expected<std::map<QString, QString>> agreementLabelFiles(const QString &dir)
 {
     if (!QFileInfo(dir).isDir())
         return makeError(QStringLiteral("%1: folder not found").arg(dir));
@@ -115,6 +115,8 @@ Expected<std::map<QString, QString>> labelFiles(const QString &dir)
     return files;
 }
 
+namespace {
+
 Expected<QSet<QString>> namesIn(const QString &path)
 {
     if (!path.endsWith(QLatin1String(".json")))
@@ -129,7 +131,9 @@ Expected<QSet<QString>> namesIn(const QString &path)
     return names;
 }
 
-Expected<FrameLabels> labelsIn(const QString &path, const Vocabulary &vocabulary)
+} // namespace
+
+Expected<FrameLabels> readAgreementLabels(const QString &path, const Vocabulary &vocabulary)
 {
     if (!path.endsWith(QLatin1String(".json")))
         return readLabelFile(path, vocabulary);
@@ -141,14 +145,12 @@ Expected<FrameLabels> labelsIn(const QString &path, const Vocabulary &vocabulary
     return doc->labels();
 }
 
-} // namespace
-
 Expected<Agreement> measureAgreement(const AgreementOptions &options)
 {
-    auto filesA = labelFiles(options.dirA);
+    auto filesA = agreementLabelFiles(options.dirA);
     if (!filesA)
         return makeError(filesA.error());
-    auto filesB = labelFiles(options.dirB);
+    auto filesB = agreementLabelFiles(options.dirB);
     if (!filesB)
         return makeError(filesB.error());
     Agreement out;
@@ -201,10 +203,10 @@ Expected<Agreement> measureAgreement(const AgreementOptions &options)
     }
     AgreementCounter total(out.vocabulary.size(), background);
     for (const QString &name : common) {
-        auto a = labelsIn(filesA->at(name), out.vocabulary);
+        auto a = readAgreementLabels(filesA->at(name), out.vocabulary);
         if (!a)
             return makeError(a.error());
-        auto b = labelsIn(filesB->at(name), out.vocabulary);
+        auto b = readAgreementLabels(filesB->at(name), out.vocabulary);
         if (!b)
             return makeError(b.error());
         const QString pair = QStringLiteral("%1 vs %2").arg(filesA->at(name), filesB->at(name));

@@ -15,6 +15,7 @@
 #include <QStringList>
 
 #include <array>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -76,6 +77,12 @@ struct Agreement {
     QString mapping;   // the mapping used, or empty
     QStringList notes; // streams only one folder has, a background label no file has
 };
+
+// Stream name -> its label file in `dir`: an annotation document x.json, else x.txt, else x (the
+// results form); other files (review.json, logits) are not labels.
+Expected<std::map<QString, QString>> agreementLabelFiles(const QString &dir);
+// Every frame's class in such a file; an annotation document must have every frame labelled.
+Expected<FrameLabels> readAgreementLabels(const QString &path, const Vocabulary &vocabulary);
 
 // Errors name the file: unreadable or unknown labels (with a mapping), a stream whose two files
 // differ in length, unlabelled frames in an annotation document, folders with no stream in common.

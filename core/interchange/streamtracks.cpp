@@ -1,15 +1,105 @@
 #include "interchange/streamtracks.h"
 
 #include "annotation/streamoverlay.h"
+#include "common/textio.h"
+#include "interchange/eaffile.h"
 #include "data/annotationdocument.h"
 #include "intent/mistake.h"
 
 #include <QDir>
 #include <QFileInfo>
+#include <QUrl>
 
 #include <algorithm>
 
 namespace xtas {
+
+std::optional<TrackFormat> trackFormatNamed(const QString &name)
+{
+    if (name == QLatin1String("eaf"))
+        return TrackFormat::Eaf;
+    if (name == QLatin1String("csv"))
+        return TrackFormat::Csv;
+    if (name == QLatin1String("labelstudio"))
+        return TrackFormat::LabelStudio;
+    return std::nullopt;
+}
+
+std::optional<TrackFormat> trackFormatOfFile(const QString &path)
+{
+    const QString suffix = QFileInfo(path).suffix().toLower();
+    if (suffix == QLatin1String("eaf"))
+        return TrackFormat::Eaf;
+    if (suffix == QLatin1String("csv"))
+        return TrackFormat::Csv;
+    if (suffix == QLatin1String("json"))
+        return TrackFormat::LabelStudio;
+    return std::nullopt;
+}
+
+QByteArray formatStreamTracks(const Dataset &dataset, StreamRef ref, const StreamTracks &tracks, TrackFormat format,
+                              const QString &outPath, const TrackFileOptions &options)
+{
+    const StreamInfo &info = dataset.stream(ref);
+    const QString video = info.video.isEmpty() ? QString() : dataset.absolutePath(info.video);
+    if (format == TrackFormat::Eaf) {
+        EafExport eaf;
+        eaf.author = options.author;
+        eaf.date = options.date;
+        if (!video.isEmpty()) {
+            eaf.mediaUrl = QUrl::fromLocalFile(video).toString();
+            // ELAN's form: "./x.mp4" beside the .eaf, "../videos/x.mp4" elsewhere.
+            const QString relative = QDir(QFileInfo(outPath).absolutePath()).relativeFilePath(video);
+            eaf.relativeMediaUrl = relative.startsWith(QLatin1String("..")) ? relative : QStringLiteral("./") + relative;
+        }
+        eaf.fps = info.fps;
+        eaf.vocabulary = dataset.vocabulary;
+        eaf.classTiers = tracks.classTiers;
+        eaf.noteTiers = tracks.noteTiers;
+        return writeEaf(eaf);
+    }
+    const LabelTrack track = !tracks.classTiers.empty() ? tracks.classTiers.front()
+                             : !tracks.noteTiers.empty() ? tracks.noteTiers.front() : LabelTrack();
+    if (format == TrackFormat::Csv)
+        return writeTrackCsv(track);
+    return writeLabelStudioTasks(track, video.isEmpty() ? info.name : QUrl::fromLocalFile(video).toString());
+}
+
+Expected<LabelTrack> readTrackFile(const QString &path, TrackFormat format, const Rational &fps, const TrackReadOptions &options)
+{
+    auto bytes = readWholeFile(path);
+    if (!bytes)
+        return makeError(bytes.error());
+    Expected<LabelTrack> track = makeError(QString());
+    if (format == TrackFormat::Eaf) {
+        auto tiers = parseEaf(*bytes, path);
+        if (!tiers)
+            return makeError(tiers.error());
+        track = eafTierTrack(*tiers, options.tier, fps, path);
+    } else if (format == TrackFormat::Csv) {
+        track = parseTrackCsv(*bytes, path);
+    } else {
+        track = parseLabelStudio(*bytes, path, options.choice);
+    }
+    if (track && track->name.isEmpty())
+        track->name = QFileInfo(path).fileName();
+    return track;
+}
+
+Expected<QStringList> eafTierNames(const QString &path)
+{
+    auto bytes = readWholeFile(path);
+    if (!bytes)
+        return makeError(bytes.error());
+    auto tiers = parseEaf(*bytes, path);
+    if (!tiers)
+        return makeError(tiers.error());
+    QStringList names;
+    for (const EafTier &t : *tiers)
+        if (!t.references)
+            names.append(t.id);
+    return names;
+}
 
 QStringList exportTrackKinds()
 {
@@ -39,6 +129,27 @@ QString mistakeText(const Mistake &m)
 }
 
 } // namespace
+
+LabelTrack suggestionTrack(const std::vector<VlmSuggestionView> &suggestions, const Vocabulary &vocabulary)
+{
+    LabelTrack track{QStringLiteral("VLM suggestions"), {}};
+    for (const VlmSuggestionView &s : suggestions) {
+        QString text = s.suggested >= 0 ? vocabulary.name(s.suggested) : QStringLiteral("(no answer)");
+        if (s.accepted)
+            text += QStringLiteral(" (accepted)");
+        track.spans.push_back({s.segment.start, s.segment.end, text, QString()});
+    }
+    std::sort(track.spans.begin(), track.spans.end(), [](const TrackSpan &a, const TrackSpan &b) { return a.start < b.start; });
+    return track;
+}
+
+LabelTrack mistakeTrack(const QString &name, const std::vector<Mistake> &mistakes, int frameOffset)
+{
+    LabelTrack track{name, {}};
+    for (const Mistake &m : mistakes)
+        track.spans.push_back({m.start - frameOffset, m.end - frameOffset, mistakeText(m), QString()});
+    return track;
+}
 
 Expected<int> streamFrameCount(const Dataset &dataset, StreamRef ref)
 {
@@ -96,32 +207,19 @@ Expected<StreamTracks> collectStreamTracks(const Dataset &dataset, StreamRef ref
             auto suggestions = loadVlmSuggestions(file, dataset.vocabulary);
             if (!suggestions)
                 return makeError(suggestions.error());
-            LabelTrack track{QStringLiteral("VLM suggestions"), {}};
-            for (const VlmSuggestionView &s : suggestions->value(info.name)) {
-                QString text = s.suggested >= 0 ? dataset.vocabulary.name(s.suggested) : QStringLiteral("(no answer)");
-                if (s.accepted)
-                    text += QStringLiteral(" (accepted)");
-                track.spans.push_back({s.segment.start, s.segment.end, text, QString()});
-            }
-            std::sort(track.spans.begin(), track.spans.end(), [](const TrackSpan &a, const TrackSpan &b) { return a.start < b.start; });
+            const LabelTrack track = suggestionTrack(suggestions->value(info.name), dataset.vocabulary);
             out.noteTiers.push_back(track);
         } else if (kind == QLatin1String("mistakes")) {
-            LabelTrack truth{QStringLiteral("mistakes"), {}};
             auto mistakes = truthMistakes(dataset, ref.demo);
             if (!mistakes)
                 return makeError(mistakes.error());
-            for (const Mistake &m : *mistakes)
-                truth.spans.push_back({m.start - info.frameOffset, m.end - info.frameOffset, mistakeText(m), QString()});
-            out.noteTiers.push_back(truth);
+            out.noteTiers.push_back(mistakeTrack(QStringLiteral("mistakes"), *mistakes, info.frameOffset));
             const QString detected = predDir.isEmpty() ? QString() : QDir(predDir).filePath(info.name + QStringLiteral(".mistakes.json"));
             if (!detected.isEmpty() && QFileInfo::exists(detected)) {
                 auto found = readMistakesFile(detected);
                 if (!found)
                     return makeError(found.error());
-                LabelTrack track{QStringLiteral("mistakes detected"), {}};
-                for (const Mistake &m : *found)
-                    track.spans.push_back({m.start, m.end, mistakeText(m), QString()});
-                out.noteTiers.push_back(track);
+                out.noteTiers.push_back(mistakeTrack(QStringLiteral("mistakes detected"), *found, 0));
             }
         }
     }
