@@ -1159,6 +1159,124 @@ Wiederherstellen? (Nein verwirft die Sicherung; Abbrechen behält sie für spät
         <source>End frame (exclusive)</source>
         <translation>End-Frame (ausschließlich)</translation>
     </message>
+    <message>
+        <source>ELAN (*.eaf);;CSV (*.csv);;Label Studio (*.json)</source>
+        <translation>ELAN (*.eaf);;CSV (*.csv);;Label Studio (*.json)</translation>
+    </message>
+    <message>
+        <source>Export Annotation &amp;As...</source>
+        <translation>Annotation exportieren &amp;als...</translation>
+    </message>
+    <message>
+        <source>Export Annotation (ELAN, CSV, Label Studio)</source>
+        <translation>Annotation exportieren (ELAN, CSV, Label Studio)</translation>
+    </message>
+    <message>
+        <source>Import Annotation &amp;From...</source>
+        <translation>Annotation importieren &amp;aus...</translation>
+    </message>
+    <message>
+        <source>Import Annotation (ELAN, CSV, Label Studio)</source>
+        <translation>Annotation importieren (ELAN, CSV, Label Studio)</translation>
+    </message>
+    <message>
+        <source>Annotation files (*.eaf *.csv *.json);;</source>
+        <translation>Annotationsdateien (*.eaf *.csv *.json);;</translation>
+    </message>
+    <message>
+        <source>Not imported</source>
+        <translation>Nicht importiert</translation>
+    </message>
+    <message>
+        <source>%1 has no tier with times to import.</source>
+        <translation>%1 hat keine Spur mit Zeiten zum Importieren.</translation>
+    </message>
+    <message>
+        <source>Import Annotation</source>
+        <translation>Annotation importieren</translation>
+    </message>
+    <message>
+        <source>Tier of %1:</source>
+        <translation>Spur von %1:</translation>
+    </message>
+    <message>
+        <source>&amp;Compare with Annotations...</source>
+        <translation>Mit Annotationen &amp;vergleichen...</translation>
+    </message>
+    <message>
+        <source>Another Annotator&apos;s Folder (label files or annotations/)</source>
+        <translation>Ordner eines anderen Annotators (Label-Dateien oder annotations/)</translation>
+    </message>
+    <message>
+        <source>Close Comparison</source>
+        <translation>Vergleich schließen</translation>
+    </message>
+    <message>
+        <source>Open a stream first.</source>
+        <translation>Öffnen Sie zuerst einen Stream.</translation>
+    </message>
+    <message>
+        <source>%1: unknown format; the file name must end in .eaf (ELAN), .csv or .json (Label Studio)</source>
+        <translation>%1: unbekanntes Format; der Dateiname muss auf .eaf (ELAN), .csv oder .json (Label Studio) enden</translation>
+    </message>
+    <message>
+        <source>Import %1</source>
+        <translation>%1 importieren</translation>
+    </message>
+    <message>
+        <source>Imported %1: %2</source>
+        <translation>%1 importiert: %2</translation>
+    </message>
+    <message>
+        <source>unlabelled frames</source>
+        <translation>unbeschriftete Frames</translation>
+    </message>
+    <message>
+        <source>%1: no label files or annotation documents</source>
+        <translation>%1: keine Label-Dateien oder Annotationsdokumente</translation>
+    </message>
+    <message>
+        <source>Cannot compare</source>
+        <translation>Vergleich nicht möglich</translation>
+    </message>
+    <message numerus="yes">
+        <source>Comparing with %1 (%n stream(s))</source>
+        <translation>
+            <numerusform>Vergleich mit %1 (%n Stream)</numerusform>
+            <numerusform>Vergleich mit %1 (%n Streams)</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;Comparison&lt;/b&gt;: %1&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;b&gt;Vergleich&lt;/b&gt;: %1&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;Comparison&lt;/b&gt;: %1 has %2 frames, this stream %3&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;b&gt;Vergleich&lt;/b&gt;: %1 hat %2 Frames, dieser Stream %3&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;Agreement with %1&lt;/b&gt;: %2 frames are unlabelled here; the measures need every frame labelled&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;b&gt;Übereinstimmung mit %1&lt;/b&gt;: %2 Frames sind hier unbeschriftet; die Maße brauchen jeden Frame beschriftet&lt;/p&gt;</translation>
+    </message>
+    <message numerus="yes">
+        <source>&lt;p&gt;&lt;b&gt;Agreement with %1&lt;/b&gt;: Acc %2, kappa %3, Edit %4, F1@50 %5&lt;br&gt;%n disagreeing span(s)&lt;/p&gt;</source>
+        <translation>
+            <numerusform>&lt;p&gt;&lt;b&gt;Übereinstimmung mit %1&lt;/b&gt;: Acc %2, Kappa %3, Edit %4, F1@50 %5&lt;br&gt;%n abweichender Bereich&lt;/p&gt;</numerusform>
+            <numerusform>&lt;p&gt;&lt;b&gt;Übereinstimmung mit %1&lt;/b&gt;: Acc %2, Kappa %3, Edit %4, F1@50 %5&lt;br&gt;%n abweichende Bereiche&lt;/p&gt;</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>n/a</source>
+        <translation>n. v.</translation>
+    </message>
+    <message>
+        <source>Compared (%1)</source>
+        <translation>Verglichen (%1)</translation>
+    </message>
+    <message>
+        <source>Disagreement</source>
+        <translation>Abweichung</translation>
+    </message>
 </context>
 <context>
     <name>xtas::NowNextPanel</name>

@@ -1153,6 +1153,122 @@ Recover them? (No discards the autosave; Cancel keeps it for later.)</source>
         <source>End frame (exclusive)</source>
         <translation>结束帧（不含）</translation>
     </message>
+    <message>
+        <source>ELAN (*.eaf);;CSV (*.csv);;Label Studio (*.json)</source>
+        <translation>ELAN (*.eaf);;CSV (*.csv);;Label Studio (*.json)</translation>
+    </message>
+    <message>
+        <source>Export Annotation &amp;As...</source>
+        <translation>导出标注为(&amp;A)...</translation>
+    </message>
+    <message>
+        <source>Export Annotation (ELAN, CSV, Label Studio)</source>
+        <translation>导出标注(ELAN、CSV、Label Studio)</translation>
+    </message>
+    <message>
+        <source>Import Annotation &amp;From...</source>
+        <translation>从文件导入标注(&amp;F)...</translation>
+    </message>
+    <message>
+        <source>Import Annotation (ELAN, CSV, Label Studio)</source>
+        <translation>导入标注(ELAN、CSV、Label Studio)</translation>
+    </message>
+    <message>
+        <source>Annotation files (*.eaf *.csv *.json);;</source>
+        <translation>标注文件 (*.eaf *.csv *.json);;</translation>
+    </message>
+    <message>
+        <source>Not imported</source>
+        <translation>未导入</translation>
+    </message>
+    <message>
+        <source>%1 has no tier with times to import.</source>
+        <translation>%1 没有带时间的层可导入。</translation>
+    </message>
+    <message>
+        <source>Import Annotation</source>
+        <translation>导入标注</translation>
+    </message>
+    <message>
+        <source>Tier of %1:</source>
+        <translation>%1 的层:</translation>
+    </message>
+    <message>
+        <source>&amp;Compare with Annotations...</source>
+        <translation>与其他标注比较(&amp;C)...</translation>
+    </message>
+    <message>
+        <source>Another Annotator&apos;s Folder (label files or annotations/)</source>
+        <translation>另一位标注者的文件夹(标签文件或 annotations/)</translation>
+    </message>
+    <message>
+        <source>Close Comparison</source>
+        <translation>关闭比较</translation>
+    </message>
+    <message>
+        <source>Open a stream first.</source>
+        <translation>请先打开一个流。</translation>
+    </message>
+    <message>
+        <source>%1: unknown format; the file name must end in .eaf (ELAN), .csv or .json (Label Studio)</source>
+        <translation>%1:未知格式;文件名必须以 .eaf(ELAN)、.csv 或 .json(Label Studio)结尾</translation>
+    </message>
+    <message>
+        <source>Import %1</source>
+        <translation>导入 %1</translation>
+    </message>
+    <message>
+        <source>Imported %1: %2</source>
+        <translation>已导入 %1:%2</translation>
+    </message>
+    <message>
+        <source>unlabelled frames</source>
+        <translation>未标注帧</translation>
+    </message>
+    <message>
+        <source>%1: no label files or annotation documents</source>
+        <translation>%1:没有标签文件或标注文档</translation>
+    </message>
+    <message>
+        <source>Cannot compare</source>
+        <translation>无法比较</translation>
+    </message>
+    <message numerus="yes">
+        <source>Comparing with %1 (%n stream(s))</source>
+        <translation>
+            <numerusform>正在与 %1 比较(%n 个流)</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;Comparison&lt;/b&gt;: %1&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;b&gt;比较&lt;/b&gt;:%1&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;Comparison&lt;/b&gt;: %1 has %2 frames, this stream %3&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;b&gt;比较&lt;/b&gt;:%1 有 %2 帧,此流有 %3 帧&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;Agreement with %1&lt;/b&gt;: %2 frames are unlabelled here; the measures need every frame labelled&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;b&gt;与 %1 的一致性&lt;/b&gt;:此处有 %2 帧未标注;指标需要每一帧都已标注&lt;/p&gt;</translation>
+    </message>
+    <message numerus="yes">
+        <source>&lt;p&gt;&lt;b&gt;Agreement with %1&lt;/b&gt;: Acc %2, kappa %3, Edit %4, F1@50 %5&lt;br&gt;%n disagreeing span(s)&lt;/p&gt;</source>
+        <translation>
+            <numerusform>&lt;p&gt;&lt;b&gt;与 %1 的一致性&lt;/b&gt;:Acc %2,kappa %3,Edit %4,F1@50 %5&lt;br&gt;%n 个不一致区段&lt;/p&gt;</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>n/a</source>
+        <translation>不适用</translation>
+    </message>
+    <message>
+        <source>Compared (%1)</source>
+        <translation>比较对象(%1)</translation>
+    </message>
+    <message>
+        <source>Disagreement</source>
+        <translation>不一致</translation>
+    </message>
 </context>
 <context>
     <name>xtas::NowNextPanel</name>

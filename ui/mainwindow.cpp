@@ -194,8 +194,11 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
         setWindowModified(m_workspace->hasUnsavedChanges());
     });
     connect(m_workspace, &AnnotationWorkspace::documentChanged, this, [this](const QString &stream) {
-        if (stream == m_stream)
-            updatePosition();
+        if (stream != m_stream)
+            return;
+        if (!m_comparisonDir.isEmpty())
+            m_timeline->setTracks(buildTracks()); // the disagreement follows the edit
+        updatePosition();
     });
     resize(1600, 900);
     updateActions();
@@ -233,6 +236,9 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
     m_unsavedDecisions.clear();
     m_mistakes.clear();
     m_traces.clear();
+    m_comparisonDir.clear(); // another dataset's streams
+    m_comparisonFiles.clear();
+    m_comparisonCache = {};
     if (m_live)
         action(QStringLiteral("live"))->setChecked(false);
     m_live = false;
@@ -547,6 +553,7 @@ std::vector<TimelineTrack> MainWindow::buildTracks() const
             tracks.push_back(std::move(t));
         }
     }
+    appendComparisonTracks(tracks);
     appendIntentTracks(tracks);
     return tracks;
 }
@@ -618,6 +625,7 @@ void MainWindow::updatePosition()
         }
         html += QStringLiteral("</p>");
     }
+    html += comparisonSummary();
     m_inspector->setSummary(html);
 }
 

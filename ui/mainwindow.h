@@ -21,6 +21,7 @@
 #include <QMessageBox>
 
 #include <functional>
+#include <map>
 
 class QComboBox;
 class QHBoxLayout;
@@ -38,6 +39,7 @@ class JobQueue;
 class JobsPanel;
 class InspectorPanel;
 class NowNextPanel;
+struct StreamTracks;
 struct TimelineTrack;
 class PlaybackController;
 class ReviewPanel;
@@ -142,6 +144,20 @@ public:
     bool confirmMistake(int index, std::optional<std::pair<int, int>> span = std::nullopt);
     bool dismissMistake(int index);
 
+    // Exchange with other tools (mainwindow_exchange.cpp), by the file's suffix (.eaf, .csv, .json):
+    // the current stream's tracks as the window shows them (unsaved edits, loaded predictions,
+    // suggestions, mistakes), and a track of such a file as the stream's annotation (one undo
+    // step; `tier` names the ELAN tier).
+    bool exportAnnotation(const QString &path, QString *error = nullptr);
+    bool importAnnotation(const QString &path, const QString &tier, QString *error = nullptr);
+    // Another annotator's folder (label files or annotation documents) as a comparison track, the
+    // frames where it disagrees with the ground truth track marked and their agreement in the
+    // inspector.
+    bool loadComparison(const QString &folder, QString *error = nullptr, bool quiet = false);
+    void closeComparison();
+    QString comparisonFolder() const { return m_comparisonDir; }
+    QString comparisonSummary() const; // the inspector's agreement paragraph for the current stream
+
 protected:
     void closeEvent(QCloseEvent *event) override;
 
@@ -201,6 +217,20 @@ private:
     void saveAll();
     void exportGroundTruth();
     void importGroundTruth();
+    void createExchangeActions(QMenu *file);
+    StreamTracks currentStreamTracks() const;
+    void appendComparisonTracks(std::vector<TimelineTrack> &tracks) const;
+    // The comparison of the current stream, recomputed when the stream, its document or the folder changes.
+    struct Comparison {
+        QString folder;
+        QString stream;
+        const AnnotationEditor *editor = nullptr;
+        quint64 revision = 0;
+        FrameLabels labels;    // the other folder's, empty when it has none for this stream
+        Segments disagreement; // stream frames where the two differ
+        QString summary;       // inspector HTML
+    };
+    const Comparison &comparisonOfCurrentStream() const;
 
     QString m_sampleFolder;
     Dataset m_dataset;
@@ -244,6 +274,9 @@ private:
     QString m_tracesBundle;                          // the causal bundle Live mode runs
     QHash<QString, std::vector<Mistake>> m_mistakes; // detected, stream frames
     NowNextPanel *m_nowNext = nullptr;
+    QString m_comparisonDir;
+    std::map<QString, QString> m_comparisonFiles; // stream -> file of the compared folder
+    mutable Comparison m_comparisonCache;
 };
 
 } // namespace xtas

@@ -69,6 +69,7 @@ void MainWindow::createActions()
         ->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_I));
     named(file->addAction(tr("&Export Ground Truth..."), this, &MainWindow::exportGroundTruth), QStringLiteral("export"))
         ->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E));
+    createExchangeActions(file);
     file->addSeparator();
     named(file->addAction(tr("&Quit"), qApp, &QApplication::closeAllWindows), QStringLiteral("quit"))->setShortcut(QKeySequence::Quit);
 
@@ -141,12 +142,12 @@ void MainWindow::createActions()
 void MainWindow::updateActions()
 {
     const bool editable = currentEditor() != nullptr;
-    for (const char *name : {"save", "export", "import", "relabel", "split", "mergeNext", "mergePrevious", "delete"})
+    for (const char *name : {"save", "export", "import", "exportAs", "importFrom", "relabel", "split", "mergeNext", "mergePrevious", "delete"})
         if (QAction *a = action(QString::fromLatin1(name)))
             a->setEnabled(editable);
     if (QAction *a = action(QStringLiteral("saveAll")))
         a->setEnabled(m_workspace->hasUnsavedChanges() || editable);
-    for (const char *name : {"loadPredictions", "loadSuggestions", "fineTune", "extractFeatures"})
+    for (const char *name : {"loadPredictions", "loadSuggestions", "fineTune", "extractFeatures", "compare"})
         if (QAction *a = action(QString::fromLatin1(name)))
             a->setEnabled(!m_dataset.root.isEmpty());
     for (const char *name : {"inferStream", "inferDemo"})
@@ -154,6 +155,8 @@ void MainWindow::updateActions()
             a->setEnabled(!m_bundle.isEmpty() && !m_stream.isEmpty());
     if (m_splitMenu)
         m_splitMenu->setEnabled(!m_bundle.isEmpty());
+    if (QAction *a = action(QStringLiteral("closeComparison")))
+        a->setEnabled(!m_comparisonDir.isEmpty());
 }
 
 void MainWindow::openDialog()

@@ -64,6 +64,8 @@ int main(int argc, char **argv)
     parser.addOption({QStringLiteral("stream"), QStringLiteral("Select this stream after opening."), QStringLiteral("NAME")});
     parser.addOption({QStringLiteral("screenshot"), QStringLiteral("Render the window to FILE (PNG) and exit."), QStringLiteral("FILE")});
     parser.addOption({QStringLiteral("live"), QStringLiteral("With --screenshot: Live mode at the playhead (needs a causal model and a task model).")});
+    parser.addOption({QStringLiteral("compare"), QStringLiteral("Compare with another annotator's folder (label files or annotations/)."),
+                      QStringLiteral("DIR")});
     parser.addOption({QStringLiteral("language"), QStringLiteral("Interface language for this run: en, de or zh_CN."), QStringLiteral("CODE")});
     parser.process(app);
     installTranslators(app, parser.value(QStringLiteral("language")));
@@ -81,6 +83,11 @@ int main(int argc, char **argv)
     }
     if (parser.isSet(QStringLiteral("stream")) && !window.selectStream(parser.value(QStringLiteral("stream")))) {
         fprintf(stderr, "xtas-workbench: no stream named \"%s\" in %s\n", qPrintable(parser.value(QStringLiteral("stream"))), qPrintable(folder));
+        if (screenshot)
+            return 1;
+    }
+    if (parser.isSet(QStringLiteral("compare")) && !window.loadComparison(parser.value(QStringLiteral("compare")), &error, screenshot)) {
+        fprintf(stderr, "xtas-workbench: %s\n", qPrintable(error));
         if (screenshot)
             return 1;
     }

@@ -50,6 +50,7 @@ EditStamp AnnotationEditor::stamp() const
 void AnnotationEditor::applyDocument(const AnnotationDocument &doc)
 {
     m_model->setDocument(doc);
+    ++m_revision;
     Q_EMIT documentChanged();
 }
 

@@ -31,6 +31,8 @@ public:
 
     void setAuthor(const QString &author) { m_author = author; }
     QString author() const { return m_author; }
+    // Counts document changes (edits, undo, redo), so views can tell a cached result is stale.
+    quint64 revision() const { return m_revision; }
 
     // Each is one undo step; on error nothing changes and the error says why.
     Expected<void> relabel(int index, int label);
@@ -70,6 +72,7 @@ private:
     QUndoStack *m_undo;
     QString m_savePath;
     QString m_author;
+    quint64 m_revision = 0;
 };
 
 } // namespace xtas
