@@ -29,3 +29,8 @@ target_compile_options(bench_timeline PRIVATE ${XTAS_WARNING_FLAGS})
 add_executable(bench_live bench_live.cpp)
 target_link_libraries(bench_live PRIVATE xtas_ml benchmark::benchmark)
 target_compile_options(bench_live PRIVATE ${XTAS_WARNING_FLAGS})
+# The synthetic scene renderer, per frame and view.
+add_executable(bench_scene bench_scene.cpp)
+target_link_libraries(bench_scene PRIVATE xtas_core ${OpenCV_LIBS} benchmark::benchmark)
+target_include_directories(bench_scene PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(bench_scene PRIVATE ${XTAS_WARNING_FLAGS})

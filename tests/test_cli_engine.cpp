@@ -25,6 +25,22 @@ private:
 
     QJsonObject readJson(const QString &path) { return QJsonDocument::fromJson(xtas::test::readFile(path)).object(); }
 
+    // The robot_test predictions of the bundle, made on first use so every test function that
+    // needs them runs alone too; empty (after a failed check) when predict failed.
+    QString predictions()
+    {
+        const QString pred = m_dir.filePath(QStringLiteral("pred"));
+        if (!QDir(pred).entryList({QStringLiteral("*.logits.npy")}).isEmpty())
+            return pred;
+        const Run p = runXtas({QStringLiteral("predict"), QStringLiteral("--model"), m_bundle, QStringLiteral("--data"), m_data,
+                               QStringLiteral("--split"), QStringLiteral("robot_test"), QStringLiteral("--out"), pred});
+        if (p.code != 0) {
+            qWarning("xtas predict failed: %s", qPrintable(p.err));
+            return QString();
+        }
+        return pred;
+    }
+
 private Q_SLOTS:
     void initTestCase()
     {
@@ -68,10 +84,8 @@ private Q_SLOTS:
 
     void predictEvalAndScoreAgree()
     {
-        const QString pred = m_dir.filePath(QStringLiteral("pred"));
-        const Run p = runXtas({QStringLiteral("predict"), QStringLiteral("--model"), m_bundle, QStringLiteral("--data"), m_data,
-                               QStringLiteral("--split"), QStringLiteral("robot_test"), QStringLiteral("--out"), pred});
-        QVERIFY2(p.code == 0, qPrintable(p.err));
+        const QString pred = predictions();
+        QVERIFY(!pred.isEmpty());
         const QStringList testStreams = QString::fromUtf8(xtas::test::readFile(m_data + QStringLiteral("/splits/robot_test.bundle")))
                                             .remove(QStringLiteral(".txt")).split(QLatin1Char('\n'), Qt::SkipEmptyParts);
         QCOMPARE(testStreams.size(), 2);
@@ -97,7 +111,8 @@ private Q_SLOTS:
 
     void vlmSimulatedOnPredictions()
     {
-        const QString pred = m_dir.filePath(QStringLiteral("pred")), out = m_dir.filePath(QStringLiteral("vlm"));
+        const QString pred = predictions(), out = m_dir.filePath(QStringLiteral("vlm"));
+        QVERIFY(!pred.isEmpty());
         const Run r = runXtas({QStringLiteral("vlm"), QStringLiteral("--data"), m_data, QStringLiteral("--pred"), pred, QStringLiteral("--split"),
                                QStringLiteral("robot_test"), QStringLiteral("--endpoint"), QStringLiteral("simulate:accuracy=0.6"), QStringLiteral("--out"), out,
                                QStringLiteral("--json")});

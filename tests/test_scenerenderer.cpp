@@ -8,7 +8,6 @@
 #include "synth/scenerenderer.h"
 
 #include <QDir>
-#include <QElapsedTimer>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -125,7 +124,6 @@ private Q_SLOTS:
     void randomLabelsNeverBreak();
     void outOfRangeFramesClamp();
     void writesVideo();
-    void renderTime();
     void sampleFrames();
 };
 
@@ -449,31 +447,11 @@ void TestSceneRenderer::writesVideo()
     QVERIFY(err < 8.0);
 }
 
-void TestSceneRenderer::renderTime()
-{
-    for (const SceneSpec &spec : {specOf(SceneDomain::Robot, SceneView::Left), specOf(SceneDomain::Robot, SceneView::Right),
-                                  specOf(SceneDomain::Hand, SceneView::Single)}) {
-        SceneRenderer r(m_vocab, m_labels, spec);
-        cv::Mat m;
-        r.render(0, m); // warm-up
-        QElapsedTimer timer;
-        timer.start();
-        int n = 0;
-        for (int pass = 0; pass < 2; ++pass)
-            for (int t = 0; t < r.frameCount(); ++t, ++n)
-                r.render(t, m);
-        const double ms = double(timer.nsecsElapsed()) / 1e6 / double(n);
-        qInfo("render view %d domain %d: %.3f ms/frame over %d frames (320x240)", int(spec.view), int(spec.domain), ms, n);
-    }
-}
-
 void TestSceneRenderer::sampleFrames()
 {
     const QString dirName = qEnvironmentVariable("XTAS_SCENE_SAMPLE_DIR");
-    if (dirName.isEmpty()) {
-        qInfo("set XTAS_SCENE_SAMPLE_DIR to write sample frames");
-        return;
-    }
+    if (dirName.isEmpty())
+        QSKIP("set XTAS_SCENE_SAMPLE_DIR to a folder to write sample frames there (for looking at them)");
     QDir dir(dirName);
     QVERIFY(dir.mkpath(QStringLiteral(".")));
     const auto mount = stepRange("mount_wheel", 1); // mid-assembly: a wheel on its way to the car

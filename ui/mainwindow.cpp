@@ -174,6 +174,8 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     connect(m_reviewPanel, &ReviewPanel::acceptRequested, this, &MainWindow::acceptSuggestion);
     connect(m_reviewPanel, &ReviewPanel::rejectRequested, this, &MainWindow::rejectSuggestion);
     connect(m_reviewPanel, &ReviewPanel::relabelRequested, this, [this](int index) {
+        if (index < 0 || index >= int(m_review.items().size()))
+            return; // a stale row of a queue rebuilt meanwhile
         const ReviewItem item = m_review.items()[std::size_t(index)];
         if (item.kind == ReviewKind::Mistake)
             return editMistakeSpan(index);
@@ -304,7 +306,7 @@ bool MainWindow::loadPredictions(const QString &folder, QString *error, bool qui
         if (!overlay)
             problems << overlay.error();
         else if (overlay->has_value()) {
-            (**overlay).suggestions = m_suggestions.value(s.name);
+            (**overlay).attachSuggestions(m_suggestions.value(s.name));
             m_overlays.insert(s.name, std::move(**overlay));
             ++loaded;
         }
@@ -336,7 +338,7 @@ bool MainWindow::loadSuggestions(const QString &file, QString *error, bool quiet
     }
     m_suggestions = std::move(*loaded);
     for (auto it = m_overlays.begin(); it != m_overlays.end(); ++it)
-        it->suggestions = m_suggestions.value(it.key());
+        it->attachSuggestions(m_suggestions.value(it.key()));
     rebuildTracks();
     updatePosition();
     return true;
@@ -636,6 +638,8 @@ void MainWindow::refreshStatus(const QString &stream)
         return;
     const AnnotationEditor *e = m_workspace->openEditor(stream);
     m_model->setStreamStatus(stream, DatasetTreeModel::statusText(m_dataset.annotationStatus(ref)), e && e->isModified());
+    if (stream == m_stream)
+        showDetails(ref); // its Annotation row says the same as the browser
 }
 
 void MainWindow::closeEvent(QCloseEvent *event)

@@ -73,8 +73,12 @@ void MainWindow::createModelActions()
     model->addSeparator();
     named(model->addAction(tr("Show &Jobs"), this, [side, jobsTab] { side->setCurrentIndex(jobsTab); }), QStringLiteral("showJobs"))
         ->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_J));
-    named(model->addAction(tr("&Settings..."), this, &MainWindow::openSettingsDialog), QStringLiteral("settings"))
-        ->setShortcut(QKeySequence::Preferences);
+    // QKeySequence::Preferences has no key outside KDE and GNOME: Ctrl+, everywhere, the platform's too.
+    QList<QKeySequence> settingsKeys{QKeySequence(Qt::CTRL | Qt::Key_Comma)};
+    for (const QKeySequence &k : QKeySequence::keyBindings(QKeySequence::Preferences))
+        if (!settingsKeys.contains(k))
+            settingsKeys << k;
+    named(model->addAction(tr("&Settings..."), this, &MainWindow::openSettingsDialog), QStringLiteral("settings"))->setShortcuts(settingsKeys);
 
     connect(m_jobs, &JobQueue::jobAdded, this, updateJobsTab);
     connect(m_jobs, &JobQueue::jobFinished, this, [this, updateJobsTab](Job *job, bool ok) {
@@ -163,7 +167,7 @@ Job *MainWindow::runInference(const QStringList &streams)
         // Whatever finished before a cancel is kept.
         QStringList streams;
         for (StreamOverlay &o : *results) {
-            o.suggestions = m_suggestions.value(o.stream);
+            o.attachSuggestions(m_suggestions.value(o.stream));
             streams << o.stream;
             m_overlays.insert(o.stream, std::move(o));
         }
@@ -185,8 +189,10 @@ bool MainWindow::runInferenceNow(const QStringList &streams, QString *error)
             *error = results.error();
         return false;
     }
-    for (StreamOverlay &o : *results)
+    for (StreamOverlay &o : *results) {
+        o.attachSuggestions(m_suggestions.value(o.stream));
         m_overlays.insert(o.stream, std::move(o));
+    }
     detectStreamMistakes(streams);
     rebuildTracks();
     updatePosition();

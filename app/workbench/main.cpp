@@ -45,18 +45,9 @@ void installTranslators(QApplication &app, const QString &override)
         QApplication::installTranslator(qt);
 }
 
-} // namespace
-
-int main(int argc, char **argv)
+// The command line, shared by the display-less --help / --version path and the program.
+void describeOptions(QCommandLineParser &parser)
 {
-    QApplication app(argc, argv);
-    QApplication::setApplicationName(QStringLiteral("XTAS Workbench"));
-    QApplication::setOrganizationName(QStringLiteral("XTAS"));
-    // Ties the window to its menu entry (Wayland shells take the icon and name from it).
-    QGuiApplication::setDesktopFileName(QStringLiteral("xtas-workbench"));
-    QApplication::setApplicationVersion(QStringLiteral(XTAS_VERSION));
-
-    QCommandLineParser parser;
     parser.setApplicationDescription(QStringLiteral("Annotate, audit and correct action segmentations of assembly demonstrations."));
     parser.addHelpOption();
     parser.addVersionOption();
@@ -67,6 +58,35 @@ int main(int argc, char **argv)
     parser.addOption({QStringLiteral("compare"), QStringLiteral("Compare with another annotator's folder (label files or annotations/)."),
                       QStringLiteral("DIR")});
     parser.addOption({QStringLiteral("language"), QStringLiteral("Interface language for this run: en, de or zh_CN."), QStringLiteral("CODE")});
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    // --help and --version print and exit before a QApplication needs a display (without one
+    // the platform plugin aborts).
+    for (int i = 1; i < argc; ++i) {
+        const QByteArray arg(argv[i]);
+        if (arg == "-h" || arg == "--help" || arg == "--help-all" || arg == "-v" || arg == "--version") {
+            QCoreApplication core(argc, argv);
+            QCoreApplication::setApplicationName(QStringLiteral("XTAS Workbench"));
+            QCoreApplication::setApplicationVersion(QStringLiteral(XTAS_VERSION));
+            QCommandLineParser parser;
+            describeOptions(parser);
+            parser.process(core); // prints and exits
+            return 0;
+        }
+    }
+    QApplication app(argc, argv);
+    QApplication::setApplicationName(QStringLiteral("XTAS Workbench"));
+    QApplication::setOrganizationName(QStringLiteral("XTAS"));
+    // Ties the window to its menu entry (Wayland shells take the icon and name from it).
+    QGuiApplication::setDesktopFileName(QStringLiteral("xtas-workbench"));
+    QApplication::setApplicationVersion(QStringLiteral(XTAS_VERSION));
+
+    QCommandLineParser parser;
+    describeOptions(parser);
     parser.process(app);
     installTranslators(app, parser.value(QStringLiteral("language")));
 

@@ -48,6 +48,15 @@ void StreamOverlay::setProbabilities(const FloatMatrix &probs)
             probabilities[std::size_t(t) * std::size_t(classes) + std::size_t(c)] = probs.at(c, t);
 }
 
+void StreamOverlay::attachSuggestions(const std::vector<VlmSuggestionView> &all)
+{
+    suggestions.clear();
+    const Segments segments = segmentsFromLabels(prediction);
+    for (const VlmSuggestionView &s : all)
+        if (std::find(segments.begin(), segments.end(), s.segment) != segments.end())
+            suggestions.push_back(s);
+}
+
 std::vector<int> StreamOverlay::setMembers(int frame) const
 {
     std::vector<int> members;

@@ -42,6 +42,10 @@ struct StreamOverlay {
     int classes = 0;
     float probability(int label, int frame) const;
     void setProbabilities(const FloatMatrix &probs); // probs: C x T
+    // Takes the suggestions that still describe a segment of this prediction (same frames, same
+    // predicted label); the others were made for another model's output and would show on the
+    // timeline while the review queue, keyed by this prediction's segments, has no item for them.
+    void attachSuggestions(const std::vector<VlmSuggestionView> &all);
 };
 
 // The overlay of `stream` from `predDir`; `frames` (>= 0) is the frame count it must have.
