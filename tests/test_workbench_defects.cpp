@@ -1,6 +1,7 @@
 // Defects an annotator hit in a day of use (issue 16), each pinned by a test that failed before
 // its fix: the Settings key, the details panel after saving, VLM suggestions that belong to
 // another model's prediction, and --help without a display.
+#include "inspectorpanel.h"
 #include "mainwindow.h"
 #include "testutil.h"
 #include "timelinewidget.h"
@@ -55,6 +56,35 @@ private Q_SLOTS:
     {
         MainWindow window{QString()};
         QVERIFY(window.action(QStringLiteral("settings"))->shortcuts().contains(QKeySequence(Qt::CTRL | Qt::Key_Comma)));
+    }
+
+    // Defect 3: on a view with a frame offset the inspector counted demonstration frames and the
+    // table the stream's own, and their segment ends differed by one.
+    void oneFrameNumbering()
+    {
+        const QString ds = freshSample();
+        QVERIFY(!ds.isEmpty());
+        MainWindow window{QString()};
+        QString error;
+        QVERIFY2(window.openDataset(ds, &error, true), qPrintable(error));
+        const QString stream = QStringLiteral("robot_001_right");
+        QVERIFY(window.selectStream(stream));
+        const StreamRef ref = window.dataset().find(stream);
+        const int offset = window.dataset().stream(ref).frameOffset;
+        QCOMPARE(offset, 3);
+        window.seek(20 + offset);
+        const QString summary = window.inspector()->summaryText();
+        QVERIFY2(summary.contains(QStringLiteral("Frame 20 of robot_001_right")), qPrintable(summary));
+        QVERIFY2(summary.contains(QStringLiteral("demonstration frame 23")), qPrintable(summary));
+        const AnnotationEditor *e = window.currentEditor();
+        const int row = window.currentSegment();
+        QVERIFY(row >= 0);
+        const SegmentTrackModel *model = e->model();
+        const int start = model->data(model->index(row, SegmentTrackModel::StartColumn)).toInt();
+        const int end = model->data(model->index(row, SegmentTrackModel::EndColumn)).toInt();
+        QVERIFY(start <= 20 && 20 < end);
+        QVERIFY2(summary.contains(QStringLiteral("frames %1 to %2 (end excl.").arg(start).arg(end)), qPrintable(summary));
+        QCOMPARE(model->headerData(SegmentTrackModel::EndColumn, Qt::Horizontal).toString(), QStringLiteral("End (excl.)"));
     }
 
     // Defect 6: after saving, the details panel said "ground truth" while the browser said "draft".

@@ -488,10 +488,6 @@
         <translation>&lt;b&gt;Frame %1&lt;/b&gt; (%2)</translation>
     </message>
     <message>
-        <source>&lt;p&gt;&lt;b&gt;Ground truth&lt;/b&gt;: %1&lt;br&gt;segment %2 of %3, frames %4-%5 (%6 frames, %7 s)&lt;br&gt;%8%9&lt;/p&gt;</source>
-        <translation>&lt;p&gt;&lt;b&gt;Ground Truth&lt;/b&gt;: %1&lt;br&gt;Segment %2 von %3, Frames %4-%5 (%6 Frames, %7 s)&lt;br&gt;%8%9&lt;/p&gt;</translation>
-    </message>
-    <message>
         <source> by %1</source>
         <translation> von %1</translation>
     </message>
@@ -1277,6 +1273,14 @@ Wiederherstellen? (Nein verwirft die Sicherung; Abbrechen behält sie für spät
         <source>Disagreement</source>
         <translation>Abweichung</translation>
     </message>
+    <message>
+        <source>&lt;b&gt;Frame %1&lt;/b&gt; of %2 (%3; demonstration frame %4)</source>
+        <translation>&lt;b&gt;Frame %1&lt;/b&gt; von %2 (%3; Demonstrations-Frame %4)</translation>
+    </message>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;Ground truth&lt;/b&gt;: %1&lt;br&gt;segment %2 of %3, frames %4 to %5 (end excl.; %6 frames, %7 s)&lt;br&gt;%8%9&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;b&gt;Ground Truth&lt;/b&gt;: %1&lt;br&gt;Segment %2 von %3, Frames %4 bis %5 (Ende ausschl.; %6 Frames, %7 s)&lt;br&gt;%8%9&lt;/p&gt;</translation>
+    </message>
 </context>
 <context>
     <name>xtas::NowNextPanel</name>
@@ -1589,10 +1593,6 @@ Wiederherstellen? (Nein verwirft die Sicherung; Abbrechen behält sie für spät
         <translation>Anfang</translation>
     </message>
     <message>
-        <source>End</source>
-        <translation>Ende</translation>
-    </message>
-    <message>
         <source>Frames</source>
         <translation>Frames</translation>
     </message>
@@ -1607,6 +1607,14 @@ Wiederherstellen? (Nein verwirft die Sicherung; Abbrechen behält sie für spät
     <message>
         <source>Author</source>
         <translation>Autor</translation>
+    </message>
+    <message>
+        <source>Frames of this stream, counted from 0; the end is the first frame after the segment</source>
+        <translation>Frames dieses Streams, ab 0 gezählt; das Ende ist der erste Frame nach dem Segment</translation>
+    </message>
+    <message>
+        <source>End (excl.)</source>
+        <translation>Ende (ausschl.)</translation>
     </message>
 </context>
 <context>

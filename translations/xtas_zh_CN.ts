@@ -488,10 +488,6 @@
         <translation>&lt;b&gt;第 %1 帧&lt;/b&gt;（%2）</translation>
     </message>
     <message>
-        <source>&lt;p&gt;&lt;b&gt;Ground truth&lt;/b&gt;: %1&lt;br&gt;segment %2 of %3, frames %4-%5 (%6 frames, %7 s)&lt;br&gt;%8%9&lt;/p&gt;</source>
-        <translation>&lt;p&gt;&lt;b&gt;真值&lt;/b&gt;：%1&lt;br&gt;片段 %2/%3，帧 %4-%5（%6 帧，%7 秒）&lt;br&gt;%8%9&lt;/p&gt;</translation>
-    </message>
-    <message>
         <source> by %1</source>
         <translation>（%1）</translation>
     </message>
@@ -1269,6 +1265,14 @@ Recover them? (No discards the autosave; Cancel keeps it for later.)</source>
         <source>Disagreement</source>
         <translation>不一致</translation>
     </message>
+    <message>
+        <source>&lt;b&gt;Frame %1&lt;/b&gt; of %2 (%3; demonstration frame %4)</source>
+        <translation>&lt;b&gt;第 %1 帧&lt;/b&gt;,%2(%3;演示帧 %4)</translation>
+    </message>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;Ground truth&lt;/b&gt;: %1&lt;br&gt;segment %2 of %3, frames %4 to %5 (end excl.; %6 frames, %7 s)&lt;br&gt;%8%9&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;b&gt;真值&lt;/b&gt;:%1&lt;br&gt;第 %2 段(共 %3 段),帧 %4 至 %5(不含结束帧;%6 帧,%7 秒)&lt;br&gt;%8%9&lt;/p&gt;</translation>
+    </message>
 </context>
 <context>
     <name>xtas::NowNextPanel</name>
@@ -1580,10 +1584,6 @@ Recover them? (No discards the autosave; Cancel keeps it for later.)</source>
         <translation>起点</translation>
     </message>
     <message>
-        <source>End</source>
-        <translation>终点</translation>
-    </message>
-    <message>
         <source>Frames</source>
         <translation>帧数</translation>
     </message>
@@ -1598,6 +1598,14 @@ Recover them? (No discards the autosave; Cancel keeps it for later.)</source>
     <message>
         <source>Author</source>
         <translation>作者</translation>
+    </message>
+    <message>
+        <source>Frames of this stream, counted from 0; the end is the first frame after the segment</source>
+        <translation>此流的帧,从 0 开始计数;结束帧是该段之后的第一帧</translation>
+    </message>
+    <message>
+        <source>End (excl.)</source>
+        <translation>结束(不含)</translation>
     </message>
 </context>
 <context>

@@ -599,13 +599,20 @@ void MainWindow::updatePosition()
                             .arg(formatFrameTime(m_playhead, fps), views.join(QStringLiteral("  "))));
 
     // The inspector: the ground-truth segment, then what each view's model says at this instant.
-    QString html = tr("<b>Frame %1</b> (%2)").arg(m_playhead).arg(formatFrameTime(m_playhead, fps));
+    // The stream's own frames, as the segment table and the edits count them; the demonstration
+    // frame (the ruler's) beside it on a view that starts later.
+    const int offset = m_dataset.stream(ref).frameOffset;
+    const int frame = m_playhead - offset;
+    QString html = offset == 0 ? tr("<b>Frame %1</b> (%2)").arg(frame).arg(formatFrameTime(frame, fps))
+                               : tr("<b>Frame %1</b> of %2 (%3; demonstration frame %4)")
+                                     .arg(frame).arg(m_stream.toHtmlEscaped(), formatFrameTime(frame, fps)).arg(m_playhead);
     const Vocabulary &vocab = m_dataset.vocabulary;
     if (const AnnotationEditor *e = currentEditor(); e && row >= 0) {
         const AnnotatedSegment &s = e->document().segments[std::size_t(row)];
-        html += tr("<p><b>Ground truth</b>: %1<br>segment %2 of %3, frames %4-%5 (%6 frames, %7 s)<br>%8%9</p>")
+        // Half-open as in the segment table ("End (excl.)"): the end is the first frame after it.
+        html += tr("<p><b>Ground truth</b>: %1<br>segment %2 of %3, frames %4 to %5 (end excl.; %6 frames, %7 s)<br>%8%9</p>")
                     .arg(e->model()->labelText(s.label).toHtmlEscaped())
-                    .arg(row + 1).arg(e->document().segments.size()).arg(s.start).arg(s.end - 1).arg(s.end - s.start)
+                    .arg(row + 1).arg(e->document().segments.size()).arg(s.start).arg(s.end).arg(s.end - s.start)
                     .arg(fps.secondsOf(s.end - s.start), 0, 'f', 2)
                     .arg(SegmentTrackModel::provenanceText(s.source), s.author.isEmpty() ? QString() : tr(" by %1").arg(s.author.toHtmlEscaped()));
     }

@@ -99,13 +99,15 @@ QVariant SegmentTrackModel::data(const QModelIndex &index, int role) const
 
 QVariant SegmentTrackModel::headerData(int section, Qt::Orientation orientation, int role) const
 {
+    if (orientation == Qt::Horizontal && role == Qt::ToolTipRole && (section == StartColumn || section == EndColumn))
+        return tr("Frames of this stream, counted from 0; the end is the first frame after the segment");
     if (role != Qt::DisplayRole)
         return {};
     if (orientation == Qt::Vertical)
         return section + 1;
     switch (section) {
     case StartColumn: return tr("Start");
-    case EndColumn: return tr("End");
+    case EndColumn: return tr("End (excl.)");
     case LengthColumn: return tr("Frames");
     case LabelColumn: return tr("Label");
     case SourceColumn: return tr("Source");
