@@ -1,15 +1,25 @@
 // Defects an annotator hit in a day of use (issue 16), each pinned by a test that failed before
-// its fix: the Settings key, the details panel after saving, VLM suggestions that belong to
-// another model's prediction, and --help without a display.
+// its fix: one frame numbering, the Settings key, VLM suggestions that belong to another model's
+// prediction, the details panel after saving, fine-tuned bundles without calibration, and --help
+// without a display.
+#include "finetunedialog.h"
 #include "inspectorpanel.h"
+#include "jobs/jobqueue.h"
 #include "mainwindow.h"
+#include "reviewpanel.h"
+#include "synth/synthesizer.h"
 #include "testutil.h"
 #include "timelinewidget.h"
 
+#include <QComboBox>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QLabel>
+#include <QSignalSpy>
+#include <QStandardItemModel>
 #include <QStandardPaths>
+#include <QStatusBar>
 #include <QTemporaryDir>
 #include <QTextBrowser>
 #include <QtTest>
@@ -144,6 +154,108 @@ private Q_SLOTS:
         QVERIFY(shown);
         QCOMPARE(shown->segments.size(), size_t(1));
         QCOMPARE(window.reviewQueue().items().empty(), false);
+    }
+
+    // Defect 7: a fine-tuned bundle was not calibrated, its set-size track silently missing and
+    // set-safe still chosen.
+    void fineTuningCalibratesTheBundle()
+    {
+        QTemporaryDir dir;
+        SynthConfig c;
+        c.handTrain = 1;
+        c.handVal = 1;
+        c.robotTrain = 1;
+        c.robotVal = 1;
+        c.robotTest = 1;
+        c.robotCal = 1;
+        c.lengthScale = 0.2;
+        c.videos = false;
+        const QString ds = dir.filePath(QStringLiteral("ds"));
+        QVERIFY(Synthesizer(c).run(ds).ok());
+        auto dataset = Dataset::open(ds);
+        QVERIFY(dataset);
+        FineTuneDialog dialog(*dataset, dir.filePath(QStringLiteral("models/hand-ft-20261217-0930")), 0);
+        QCOMPARE(dialog.calibrationBox()->currentData().toString(), QStringLiteral("robot_cal"));
+        QVERIFY2(!QFileInfo(dialog.outputBundle()).fileName().contains(QStringLiteral("-ft-20261217-0930")), qPrintable(dialog.outputBundle()));
+        QVERIFY(QFileInfo(dialog.outputBundle()).fileName().startsWith(QStringLiteral("hand-ft-")));
+        const QStringList cal = dialog.calibrationArguments();
+        QCOMPARE(cal.mid(0, 3), (QStringList{QStringLiteral("calibrate"), QStringLiteral("--model"), dialog.outputBundle()}));
+        QCOMPARE(cal.mid(cal.indexOf(QStringLiteral("--cal")), 2), (QStringList{QStringLiteral("--cal"), QStringLiteral("robot_cal")}));
+        QCOMPARE(cal.mid(cal.indexOf(QStringLiteral("--val")), 2), (QStringList{QStringLiteral("--val"), QStringLiteral("robot_val")}));
+        dialog.calibrationBox()->setCurrentIndex(dialog.calibrationBox()->findData(QStringLiteral("robot_train")));
+        QVERIFY(dialog.validate().contains(QStringLiteral("training split")));
+        dialog.calibrationBox()->setCurrentIndex(0);
+        QVERIFY(dialog.calibrationArguments().isEmpty());
+        dialog.valBox()->setCurrentIndex(dialog.valBox()->findData(QStringLiteral("robot_train")));
+        QVERIFY(dialog.validate().contains(QStringLiteral("validation split is the training split")));
+
+        // After training succeeds the calibration runs on the new bundle, then inference is offered.
+        // The "xtas" here records its arguments, so the test needs no real training.
+        const QString fake = dir.filePath(QStringLiteral("fake-xtas.sh"));
+        test::writeFile(fake, QStringLiteral("#!/bin/sh\necho \"$@\" >> '%1'\n").arg(dir.filePath(QStringLiteral("calls.txt"))).toUtf8());
+        QFile::setPermissions(fake, QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner);
+        qputenv("XTAS_CLI", fake.toUtf8());
+        MainWindow window{QString()};
+        QStringList asked;
+        window.setPrompt([&asked](const QString &, const QString &text, QMessageBox::StandardButtons) {
+            asked << text;
+            return QMessageBox::No;
+        });
+        QString error;
+        QVERIFY2(window.openDataset(ds, &error, true), qPrintable(error));
+        QSignalSpy finished(window.jobs(), &JobQueue::jobFinished);
+        window.startTraining({QStringLiteral("train"), QStringLiteral("--out"), dir.filePath(QStringLiteral("out"))}, dir.filePath(QStringLiteral("out")),
+                             {QStringLiteral("calibrate"), QStringLiteral("--model"), dir.filePath(QStringLiteral("out"))});
+        while (finished.size() < 2 && finished.wait(60000)) {
+        }
+        qunsetenv("XTAS_CLI");
+        QCOMPARE(finished.size(), 2);
+        QCoreApplication::processEvents(); // the offer is posted after the job ends
+        const QStringList calls = QString::fromUtf8(test::readFile(dir.filePath(QStringLiteral("calls.txt")))).split(QLatin1Char('\n'), Qt::SkipEmptyParts);
+        QCOMPARE(calls.size(), 2);
+        QVERIFY(calls[0].startsWith(QStringLiteral("train")));
+        QVERIFY(calls[1].startsWith(QStringLiteral("calibrate --model")));
+        QCOMPARE(asked.size(), 1);
+        QVERIFY2(asked[0].contains(QStringLiteral("trained and calibrated")), qPrintable(asked.join(QLatin1Char('|'))));
+    }
+
+    void anUncalibratedBundleIsSaidAndDisablesSetSafe()
+    {
+        const QString ds = freshSample();
+        QVERIFY(!ds.isEmpty());
+        MainWindow window{QString()};
+        QString error;
+        QVERIFY2(window.openDataset(ds, &error, true), qPrintable(error));
+        const QString calibrated = ds + QStringLiteral("/models/toycar-small");
+        window.setModelBundle(calibrated);
+        QVERIFY(window.modelIsCalibrated());
+        auto *rule = window.reviewPanel()->findChild<QComboBox *>();
+        QVERIFY(rule);
+        const int setSafe = rule->findData(int(AcceptRule::SetSafe));
+        QVERIFY(setSafe >= 0);
+        rule->setCurrentIndex(setSafe);
+        // The same bundle without its calibration.
+        const QString plain = m_dir.filePath(QStringLiteral("uncalibrated"));
+        QDir(plain).removeRecursively();
+        QVERIFY(test::copyTree(calibrated, plain));
+        QFile json(plain + QStringLiteral("/model.json"));
+        QVERIFY(json.open(QIODevice::ReadOnly));
+        QJsonObject model = QJsonDocument::fromJson(json.readAll()).object();
+        json.close();
+        model.remove(QStringLiteral("calibration"));
+        test::writeFile(plain + QStringLiteral("/model.json"), QJsonDocument(model).toJson());
+        window.setModelBundle(plain);
+        QVERIFY(!window.modelIsCalibrated());
+        QVERIFY(window.statusBar()->findChild<QLabel *>()); // the status line exists
+        bool said = false;
+        for (const QLabel *l : window.statusBar()->findChildren<QLabel *>())
+            said = said || l->text().contains(QStringLiteral("not calibrated"));
+        QVERIFY(said);
+        QCOMPARE(rule->currentData().toInt(), int(AcceptRule::EditSafe));
+        auto *items = qobject_cast<QStandardItemModel *>(rule->model());
+        QVERIFY(items && !items->item(setSafe)->isEnabled());
+        window.setModelBundle(calibrated);
+        QVERIFY(items->item(setSafe)->isEnabled());
     }
 
     // Defect 9: --help aborted without a display; it must print and exit.

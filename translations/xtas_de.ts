@@ -196,6 +196,22 @@
         <source>%1 already holds a model; choose another output folder.</source>
         <translation>%1 enthält bereits ein Modell; wählen Sie einen anderen Ausgabeordner.</translation>
     </message>
+    <message>
+        <source>(do not calibrate)</source>
+        <translation>(nicht kalibrieren)</translation>
+    </message>
+    <message>
+        <source>Calibrate on</source>
+        <translation>Kalibrieren auf</translation>
+    </message>
+    <message>
+        <source>The validation split is the training split; choose another one (or none).</source>
+        <translation>Die Validierungs-Teilmenge ist die Trainings-Teilmenge; wählen Sie eine andere (oder keine).</translation>
+    </message>
+    <message>
+        <source>Calibrating on the training split would make the prediction sets too small; choose another split.</source>
+        <translation>Eine Kalibrierung auf der Trainings-Teilmenge machte die Vorhersagemengen zu klein; wählen Sie eine andere Teilmenge.</translation>
+    </message>
 </context>
 <context>
     <name>xtas::InspectorPanel</name>
@@ -858,10 +874,6 @@ Jetzt speichern?</translation>
         <translation>Feinabstimmung abgeschlossen</translation>
     </message>
     <message>
-        <source>%1 is trained. Use it for inference now?</source>
-        <translation>%1 ist trainiert. Jetzt für die Inferenz verwenden?</translation>
-    </message>
-    <message>
         <source>X3D-M Backbone (TorchScript, see README: tools/export_x3d.py)</source>
         <translation>X3D-M-Backbone (TorchScript, siehe README: tools/export_x3d.py)</translation>
     </message>
@@ -1281,6 +1293,26 @@ Wiederherstellen? (Nein verwirft die Sicherung; Abbrechen behält sie für spät
         <source>&lt;p&gt;&lt;b&gt;Ground truth&lt;/b&gt;: %1&lt;br&gt;segment %2 of %3, frames %4 to %5 (end excl.; %6 frames, %7 s)&lt;br&gt;%8%9&lt;/p&gt;</source>
         <translation>&lt;p&gt;&lt;b&gt;Ground Truth&lt;/b&gt;: %1&lt;br&gt;Segment %2 von %3, Frames %4 bis %5 (Ende ausschl.; %6 Frames, %7 s)&lt;br&gt;%8%9&lt;/p&gt;</translation>
     </message>
+    <message>
+        <source>Model: %1 (not calibrated: no prediction sets or set sizes; calibrate it with xtas calibrate, or choose a calibration split when fine-tuning)</source>
+        <translation>Modell: %1 (nicht kalibriert: keine Vorhersagemengen oder Mengengrößen; kalibrieren Sie es mit xtas calibrate oder wählen Sie beim Feinabstimmen eine Kalibrierungs-Teilmenge)</translation>
+    </message>
+    <message>
+        <source>%1 is trained (not calibrated: no prediction sets). Use it for inference now?</source>
+        <translation>%1 ist trainiert (nicht kalibriert: keine Vorhersagemengen). Jetzt für die Inferenz verwenden?</translation>
+    </message>
+    <message>
+        <source>Calibrate %1</source>
+        <translation>%1 kalibrieren</translation>
+    </message>
+    <message>
+        <source>%1 is trained and calibrated. Use it for inference now?</source>
+        <translation>%1 ist trainiert und kalibriert. Jetzt für die Inferenz verwenden?</translation>
+    </message>
+    <message>
+        <source>%1 is trained, but its calibration failed (see the Jobs panel): it has no prediction sets. Use it for inference now?</source>
+        <translation>%1 ist trainiert, aber die Kalibrierung ist fehlgeschlagen (siehe Bereich Aufträge): es hat keine Vorhersagemengen. Jetzt für die Inferenz verwenden?</translation>
+    </message>
 </context>
 <context>
     <name>xtas::NowNextPanel</name>
@@ -1564,6 +1596,10 @@ Wiederherstellen? (Nein verwirft die Sicherung; Abbrechen behält sie für spät
     <message>
         <source>&lt;br&gt;A confirms it into the annotation, R dismisses it, E edits its span.&lt;br&gt;decision: %1</source>
         <translation>&lt;br&gt;A übernimmt ihn in die Annotation, R verwirft ihn, E ändert seinen Bereich.&lt;br&gt;Entscheidung: %1</translation>
+    </message>
+    <message>
+        <source>The model is not calibrated: it has no prediction sets to check suggestions against</source>
+        <translation>Das Modell ist nicht kalibriert: es hat keine Vorhersagemengen, an denen Vorschläge geprüft werden könnten</translation>
     </message>
 </context>
 <context>

@@ -196,6 +196,22 @@
         <source>%1 already holds a model; choose another output folder.</source>
         <translation>%1 中已有模型；请选择其他输出文件夹。</translation>
     </message>
+    <message>
+        <source>(do not calibrate)</source>
+        <translation>(不校准)</translation>
+    </message>
+    <message>
+        <source>Calibrate on</source>
+        <translation>校准使用</translation>
+    </message>
+    <message>
+        <source>The validation split is the training split; choose another one (or none).</source>
+        <translation>验证子集与训练子集相同;请选择其他子集(或不选)。</translation>
+    </message>
+    <message>
+        <source>Calibrating on the training split would make the prediction sets too small; choose another split.</source>
+        <translation>在训练子集上校准会使预测集过小;请选择其他子集。</translation>
+    </message>
 </context>
 <context>
     <name>xtas::InspectorPanel</name>
@@ -856,10 +872,6 @@ Save them?</source>
         <translation>微调完成</translation>
     </message>
     <message>
-        <source>%1 is trained. Use it for inference now?</source>
-        <translation>%1 已训练完成。现在将其用于推理吗？</translation>
-    </message>
-    <message>
         <source>X3D-M Backbone (TorchScript, see README: tools/export_x3d.py)</source>
         <translation>X3D-M 骨干网络（TorchScript，见 README：tools/export_x3d.py）</translation>
     </message>
@@ -1273,6 +1285,26 @@ Recover them? (No discards the autosave; Cancel keeps it for later.)</source>
         <source>&lt;p&gt;&lt;b&gt;Ground truth&lt;/b&gt;: %1&lt;br&gt;segment %2 of %3, frames %4 to %5 (end excl.; %6 frames, %7 s)&lt;br&gt;%8%9&lt;/p&gt;</source>
         <translation>&lt;p&gt;&lt;b&gt;真值&lt;/b&gt;:%1&lt;br&gt;第 %2 段(共 %3 段),帧 %4 至 %5(不含结束帧;%6 帧,%7 秒)&lt;br&gt;%8%9&lt;/p&gt;</translation>
     </message>
+    <message>
+        <source>Model: %1 (not calibrated: no prediction sets or set sizes; calibrate it with xtas calibrate, or choose a calibration split when fine-tuning)</source>
+        <translation>模型:%1(未校准:没有预测集或集合大小;请用 xtas calibrate 校准,或在微调时选择校准子集)</translation>
+    </message>
+    <message>
+        <source>%1 is trained (not calibrated: no prediction sets). Use it for inference now?</source>
+        <translation>%1 已训练(未校准:没有预测集)。现在用于推理吗?</translation>
+    </message>
+    <message>
+        <source>Calibrate %1</source>
+        <translation>校准 %1</translation>
+    </message>
+    <message>
+        <source>%1 is trained and calibrated. Use it for inference now?</source>
+        <translation>%1 已训练并校准。现在用于推理吗?</translation>
+    </message>
+    <message>
+        <source>%1 is trained, but its calibration failed (see the Jobs panel): it has no prediction sets. Use it for inference now?</source>
+        <translation>%1 已训练,但校准失败(见任务面板):没有预测集。现在用于推理吗?</translation>
+    </message>
 </context>
 <context>
     <name>xtas::NowNextPanel</name>
@@ -1555,6 +1587,10 @@ Recover them? (No discards the autosave; Cancel keeps it for later.)</source>
     <message>
         <source>&lt;br&gt;A confirms it into the annotation, R dismisses it, E edits its span.&lt;br&gt;decision: %1</source>
         <translation>&lt;br&gt;A 将其确认写入标注，R 驳回，E 修改其区间。&lt;br&gt;决定：%1</translation>
+    </message>
+    <message>
+        <source>The model is not calibrated: it has no prediction sets to check suggestions against</source>
+        <translation>模型未校准:没有可用于检查建议的预测集</translation>
     </message>
 </context>
 <context>

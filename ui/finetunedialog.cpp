@@ -12,6 +12,7 @@
 #include <QLineEdit>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QSpinBox>
 #include <QVBoxLayout>
 
@@ -19,7 +20,7 @@ namespace xtas {
 
 FineTuneDialog::FineTuneDialog(const Dataset &dataset, const QString &sourceBundle, int threads, QWidget *parent)
     : QDialog(parent), m_root(dataset.root), m_splits(dataset.splitNames()), m_threads(threads), m_source(new QLineEdit(sourceBundle)),
-      m_domain(new QComboBox), m_split(new QComboBox), m_val(new QComboBox), m_epochs(new QSpinBox), m_seed(new QSpinBox), m_output(new QLineEdit)
+      m_domain(new QComboBox), m_split(new QComboBox), m_val(new QComboBox), m_cal(new QComboBox), m_epochs(new QSpinBox), m_seed(new QSpinBox), m_output(new QLineEdit)
 {
     setWindowTitle(tr("Fine-tune a Model"));
     m_source->setPlaceholderText(tr("(none: train from scratch)"));
@@ -50,6 +51,15 @@ FineTuneDialog::FineTuneDialog(const Dataset &dataset, const QString &sourceBund
         const int val = m_val->findData(domain + QStringLiteral("_val"));
         if (val >= 0)
             m_val->setCurrentIndex(val);
+        // Without calibration the bundle has no conformal sets (no set-size track, no set-safe).
+        m_cal->clear();
+        m_cal->addItem(tr("(do not calibrate)"), QString());
+        for (const QString &s : m_splits)
+            if (s.startsWith(domain + QLatin1Char('_')))
+                m_cal->addItem(s, s);
+        const int cal = m_cal->findData(domain + QStringLiteral("_cal"));
+        if (cal >= 0)
+            m_cal->setCurrentIndex(cal);
     };
     connect(m_domain, &QComboBox::currentIndexChanged, this, fillSplits);
     fillSplits();
@@ -57,13 +67,16 @@ FineTuneDialog::FineTuneDialog(const Dataset &dataset, const QString &sourceBund
     m_epochs->setValue(sourceBundle.isEmpty() ? 100 : 30);
     m_seed->setRange(0, 2147483647);
     m_seed->setValue(42);
-    const QString stem = sourceBundle.isEmpty() ? QStringLiteral("model") : QFileInfo(sourceBundle).fileName();
+    // "hand-ft-20261217-0930" fine-tuned again is "hand-ft-<now>", not "hand-ft-...-ft-<now>".
+    QString stem = sourceBundle.isEmpty() ? QStringLiteral("model") : QFileInfo(sourceBundle).fileName();
+    stem.remove(QRegularExpression(QStringLiteral("(-ft-\\d{8}-\\d{4})+$")));
     m_output->setText(QDir(m_root).filePath(QStringLiteral("models/%1-ft-%2").arg(stem, QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmm")))));
     auto *form = new QFormLayout;
     form->addRow(tr("Source bundle"), sourceRow);
     form->addRow(tr("Domain"), m_domain);
     form->addRow(tr("Training split"), m_split);
     form->addRow(tr("Validation split"), m_val);
+    form->addRow(tr("Calibrate on"), m_cal);
     form->addRow(tr("Epochs"), m_epochs);
     form->addRow(tr("Seed"), m_seed);
     form->addRow(tr("Output bundle"), m_output);
@@ -88,6 +101,11 @@ QString FineTuneDialog::validate() const
 {
     if (m_split->currentData().toString().isEmpty())
         return tr("The dataset has no %1 split to train on.").arg(m_domain->currentData().toString());
+    const QString train = m_split->currentData().toString();
+    if (m_val->currentData().toString() == train)
+        return tr("The validation split is the training split; choose another one (or none).");
+    if (m_cal->currentData().toString() == train)
+        return tr("Calibrating on the training split would make the prediction sets too small; choose another split.");
     if (!m_source->text().trimmed().isEmpty() && !QFileInfo::exists(QDir(m_source->text().trimmed()).filePath(QStringLiteral("model.json"))))
         return tr("%1 is not a model bundle (no model.json).").arg(m_source->text().trimmed());
     if (outputBundle().isEmpty())
@@ -109,6 +127,20 @@ QStringList FineTuneDialog::arguments() const
     if (m_threads > 0)
         args << QStringLiteral("--threads") << QString::number(m_threads);
     args << QStringLiteral("--out") << outputBundle();
+    return args;
+}
+
+QStringList FineTuneDialog::calibrationArguments() const
+{
+    const QString cal = m_cal->currentData().toString();
+    if (cal.isEmpty())
+        return {};
+    // The temperature is fitted on the validation split when there is one, else on the calibration split.
+    const QString val = m_val->currentData().toString().isEmpty() ? cal : m_val->currentData().toString();
+    QStringList args{QStringLiteral("calibrate"), QStringLiteral("--model"), outputBundle(), QStringLiteral("--data"), m_root,
+                     QStringLiteral("--val"), val, QStringLiteral("--cal"), cal};
+    if (m_threads > 0)
+        args << QStringLiteral("--threads") << QString::number(m_threads);
     return args;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // FineTuneDialog: the options of a fine-tuning run (source bundle, domain and split, validation
-// split, epochs, seed, output folder), turned into the arguments of `xtas train`.
+// split, epochs, seed, output folder, the split to calibrate the result on), turned into the
+// arguments of `xtas train` and of the `xtas calibrate` that follows it.
 
 #include "data/dataset.h"
 
@@ -19,12 +20,15 @@ public:
 
     // Arguments after "xtas": train --data ... --out ...
     QStringList arguments() const;
+    // `xtas calibrate` of the trained bundle on the chosen calibration split; empty when none is chosen.
+    QStringList calibrationArguments() const;
     QString outputBundle() const;
     QString validate() const; // empty when the options can run, else what is wrong
 
     QLineEdit *sourceEdit() const { return m_source; }
     QComboBox *splitBox() const { return m_split; }
     QComboBox *valBox() const { return m_val; }
+    QComboBox *calibrationBox() const { return m_cal; }
     QSpinBox *epochsBox() const { return m_epochs; }
     QSpinBox *seedBox() const { return m_seed; }
     QLineEdit *outputEdit() const { return m_output; }
@@ -37,6 +41,7 @@ private:
     QComboBox *m_domain;
     QComboBox *m_split;
     QComboBox *m_val;
+    QComboBox *m_cal;
     QSpinBox *m_epochs;
     QSpinBox *m_seed;
     QLineEdit *m_output;

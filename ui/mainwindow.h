@@ -82,8 +82,11 @@ public:
     // Queues `xtas extract --backbone FILE --data DATASET` (fills missing features); the
     // dataset's new feature files are taken over when it finishes.
     Job *startFeatureExtraction(const QString &backbone);
-    // Queues `xtas train ARGS` (the fine-tuning dialog's arguments).
-    Job *startTraining(const QStringList &arguments, const QString &outBundle);
+    // Queues `xtas train ARGS` (the fine-tuning dialog's arguments), then, when it succeeds and
+    // `calibrate` is given, `xtas calibrate CALIBRATE` on the new bundle; returns the training job.
+    Job *startTraining(const QStringList &arguments, const QString &outBundle, const QStringList &calibrate = {});
+    // Whether the chosen bundle has temperature and conformal thresholds (model.json "calibration").
+    bool modelIsCalibrated() const { return m_bundleCalibrated; }
     JobQueue *jobs() const { return m_jobs; }
     JobsPanel *jobsPanel() const { return m_jobsPanel; }
     ReviewPanel *reviewPanel() const { return m_reviewPanel; }
@@ -260,6 +263,7 @@ private:
     Prompt m_prompt;
     WorkbenchSettings m_settings;
     QString m_bundle;
+    bool m_bundleCalibrated = false;
     JobQueue *m_jobs = nullptr;
     JobsPanel *m_jobsPanel = nullptr;
     QMenu *m_splitMenu = nullptr;

@@ -10,6 +10,7 @@
 #include "jobs/threadjob.h"
 #include "jobspanel.h"
 #include "ml/overlaypredictor.h"
+#include "reviewpanel.h"
 #include "settingsdialog.h"
 
 #include <QAction>
@@ -17,7 +18,10 @@
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFileDialog>
+#include <QFile>
 #include <QFileInfo>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QLabel>
 #include <QMenuBar>
 #include <QSettings>
@@ -115,6 +119,16 @@ void MainWindow::openSettingsDialog()
         m_status->setText(tr("The language changes when the workbench is started again."));
 }
 
+namespace {
+
+bool bundleIsCalibrated(const QString &bundle)
+{
+    QFile f(QDir(bundle).filePath(QStringLiteral("model.json")));
+    return f.open(QIODevice::ReadOnly) && QJsonDocument::fromJson(f.read(16 << 20)).object().value(QStringLiteral("calibration")).isObject();
+}
+
+} // namespace
+
 void MainWindow::setModelBundle(const QString &folder)
 {
     if (!QFileInfo::exists(QDir(folder).filePath(QStringLiteral("model.json")))) {
@@ -123,7 +137,12 @@ void MainWindow::setModelBundle(const QString &folder)
     }
     m_bundle = QDir::cleanPath(folder);
     m_settings.modelBundle = m_bundle;
-    m_status->setText(tr("Model: %1").arg(QDir::toNativeSeparators(m_bundle)));
+    m_bundleCalibrated = bundleIsCalibrated(m_bundle);
+    m_reviewPanel->setSetSafeAvailable(m_bundleCalibrated);
+    m_status->setText(m_bundleCalibrated ? tr("Model: %1").arg(QDir::toNativeSeparators(m_bundle))
+                                         : tr("Model: %1 (not calibrated: no prediction sets or set sizes; calibrate it with xtas calibrate, "
+                                              "or choose a calibration split when fine-tuning)")
+                                               .arg(QDir::toNativeSeparators(m_bundle)));
     updateActions();
 }
 
@@ -199,21 +218,31 @@ bool MainWindow::runInferenceNow(const QStringList &streams, QString *error)
     return true;
 }
 
-Job *MainWindow::startTraining(const QStringList &arguments, const QString &outBundle)
+Job *MainWindow::startTraining(const QStringList &arguments, const QString &outBundle, const QStringList &calibrate)
 {
     auto *job = new TrainJob(tr("Fine-tune %1").arg(QFileInfo(outBundle).fileName()), xtasProgram(), arguments, outBundle);
-    connect(job, &Job::finished, this, [this, job](bool ok) {
-        if (!ok)
-            return;
-        // Asked after the queue has started the next job, never holding it up.
-        const QString bundle = job->outBundle();
-        QTimer::singleShot(0, this, [this, bundle] {
-            const auto answer = m_prompt(tr("Fine-tuning finished"),
-                                         tr("%1 is trained. Use it for inference now?").arg(QDir::toNativeSeparators(bundle)),
-                                         QMessageBox::Yes | QMessageBox::No);
-            if (answer == QMessageBox::Yes)
+    // Asked after the queue has started the next job, never holding it up.
+    const auto offer = [this](const QString &bundle, const QString &text) {
+        QTimer::singleShot(0, this, [this, bundle, text] {
+            if (m_prompt(tr("Fine-tuning finished"), text, QMessageBox::Yes | QMessageBox::No) == QMessageBox::Yes)
                 setModelBundle(bundle);
         });
+    };
+    connect(job, &Job::finished, this, [this, job, calibrate, offer](bool ok) {
+        if (!ok)
+            return;
+        const QString bundle = job->outBundle();
+        if (calibrate.isEmpty()) {
+            offer(bundle, tr("%1 is trained (not calibrated: no prediction sets). Use it for inference now?").arg(QDir::toNativeSeparators(bundle)));
+            return;
+        }
+        auto *cal = new ProcessJob(tr("Calibrate %1").arg(QFileInfo(bundle).fileName()), xtasProgram(), calibrate);
+        connect(cal, &Job::finished, this, [bundle, offer](bool calibrated) {
+            offer(bundle, calibrated ? tr("%1 is trained and calibrated. Use it for inference now?").arg(QDir::toNativeSeparators(bundle))
+                                     : tr("%1 is trained, but its calibration failed (see the Jobs panel): it has no prediction sets. "
+                                          "Use it for inference now?").arg(QDir::toNativeSeparators(bundle)));
+        });
+        m_jobs->enqueue(cal);
     });
     m_jobs->enqueue(job);
     return job;
@@ -225,7 +254,7 @@ void MainWindow::openFineTuneDialog()
         return;
     FineTuneDialog dialog(m_dataset, m_bundle, m_settings.threads, this);
     if (dialog.exec() == QDialog::Accepted)
-        startTraining(dialog.arguments(), dialog.outputBundle());
+        startTraining(dialog.arguments(), dialog.outputBundle(), dialog.calibrationArguments());
 }
 
 void MainWindow::openExtractDialog()

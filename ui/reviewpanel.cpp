@@ -8,6 +8,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QListWidget>
+#include <QStandardItemModel>
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QTextDocument>
@@ -133,6 +134,19 @@ void ReviewPanel::setQueue(const ReviewQueue *queue, const Dataset *dataset)
 }
 
 bool ReviewPanel::wholeSplit() const { return m_split->isChecked(); }
+void ReviewPanel::setSetSafeAvailable(bool available)
+{
+    const int row = m_rule->findData(int(AcceptRule::SetSafe));
+    auto *model = qobject_cast<QStandardItemModel *>(m_rule->model());
+    if (row < 0 || !model)
+        return;
+    QStandardItem *item = model->item(row);
+    item->setEnabled(available);
+    item->setToolTip(available ? QString() : tr("The model is not calibrated: it has no prediction sets to check suggestions against"));
+    if (!available && m_rule->currentIndex() == row)
+        m_rule->setCurrentIndex(m_rule->findData(int(AcceptRule::EditSafe)));
+}
+
 AcceptRule ReviewPanel::acceptAllRule() const { return AcceptRule(m_rule->currentData().toInt()); }
 int ReviewPanel::currentIndex() const { return m_list->currentRow(); }
 

@@ -35,6 +35,8 @@ public:
 
     // The panel reads `queue` (owned by the caller) until the next call.
     void setQueue(const ReviewQueue *queue, const Dataset *dataset);
+    // set-safe needs the model's conformal sets: without them it is disabled and edit-safe chosen.
+    void setSetSafeAvailable(bool available);
     void refresh();
     int currentIndex() const;
     void setCurrentIndex(int index);
