@@ -1,7 +1,7 @@
 // Defects an annotator hit in a day of use (issue 16), each pinned by a test that failed before
 // its fix: one frame numbering, the Settings key, VLM suggestions that belong to another model's
-// prediction, the details panel after saving, fine-tuned bundles without calibration, and --help
-// without a display.
+// prediction, the details panel after saving, fine-tuned bundles without calibration, a broken
+// label file that was a dead end, and --help without a display.
 #include "finetunedialog.h"
 #include "inspectorpanel.h"
 #include "jobs/jobqueue.h"
@@ -256,6 +256,72 @@ private Q_SLOTS:
         QVERIFY(items && !items->item(setSafe)->isEnabled());
         window.setModelBundle(calibrated);
         QVERIFY(items->item(setSafe)->isEnabled());
+    }
+
+    // Defect 8: a stream whose label file was broken was a dead end (no editing, import or export).
+    void aBrokenLabelFileCanBeStartedOver_data()
+    {
+        QTest::addColumn<QString>("answer");
+        QTest::newRow("readable part") << QStringLiteral("Start from the readable part");
+        QTest::newRow("empty") << QStringLiteral("Start empty");
+        QTest::newRow("declined") << QString();
+    }
+    void aBrokenLabelFileCanBeStartedOver()
+    {
+        QFETCH(QString, answer);
+        const QString ds = freshSample();
+        QVERIFY(!ds.isEmpty());
+        // One unknown label (frame 9) and the last 5 frames missing (the dataset declares 609).
+        const QString file = ds + QStringLiteral("/groundTruth/hand_001.txt");
+        QByteArrayList lines = test::readFile(file).split('\n');
+        lines.removeLast();
+        QCOMPARE(lines.size(), 609);
+        lines[9] = "dance";
+        const QByteArray broken = lines.mid(0, 604).join('\n') + '\n';
+        test::writeFile(file, broken);
+
+        MainWindow window{QString()};
+        QStringList offered;
+        QString question;
+        window.setChoice([&](const QString &, const QString &text, const QStringList &answers) {
+            offered = answers;
+            question = text;
+            for (int i = 0; i < answers.size(); ++i)
+                if (!answer.isEmpty() && answers[i].startsWith(answer))
+                    return i;
+            return -1;
+        });
+        QString error;
+        QVERIFY2(window.openDataset(ds, &error, true), qPrintable(error));
+        QVERIFY(window.selectStream(QStringLiteral("hand_001")));
+        QVERIFY2(question.contains(QStringLiteral("hand_001.txt")), qPrintable(question)); // says why
+        QCOMPARE(offered.size(), 2); // no prediction is loaded
+        QCOMPARE(offered[0], QStringLiteral("Start from the readable part (603 of 609 frames labelled)"));
+        AnnotationEditor *e = window.currentEditor();
+        QCOMPARE(test::readFile(file), broken); // the label file is never touched
+        if (answer.isEmpty()) {
+            QVERIFY(!e);
+            QVERIFY(!window.action(QStringLiteral("importFrom"))->isEnabled());
+            return;
+        }
+        QVERIFY(e);
+        QCOMPARE(e->document().frameCount, 609);
+        QVERIFY(window.action(QStringLiteral("importFrom"))->isEnabled());
+        QVERIFY(window.action(QStringLiteral("save"))->isEnabled());
+        if (answer.startsWith(QStringLiteral("Start empty"))) {
+            QCOMPARE(e->document().unlabelledFrames(), 609);
+            QVERIFY(!e->isModified());
+            return;
+        }
+        const FrameLabels labels = e->document().labels();
+        QCOMPARE(labels[9], kUnlabelled);
+        QVERIFY(labels[8] >= 0 && labels[10] >= 0);
+        for (int t = 604; t < 609; ++t)
+            QCOMPARE(labels[std::size_t(t)], kUnlabelled);
+        QCOMPARE(e->document().unlabelledFrames(), 6);
+        QVERIFY(e->isModified()); // unsaved work until saved to annotations/
+        e->undoStack()->undo();
+        QCOMPARE(e->document().unlabelledFrames(), 609);
     }
 
     // Defect 9: --help aborted without a display; it must print and exit.

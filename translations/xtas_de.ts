@@ -62,6 +62,18 @@
         <source>%1: %2 frames, but the dataset declares %3 for stream %4</source>
         <translation>%1: %2 Frames, der Datensatz gibt für Stream %4 aber %3 an</translation>
     </message>
+    <message>
+        <source>%1: stream %2 has no label file</source>
+        <translation>%1: Stream %2 hat keine Label-Datei</translation>
+    </message>
+    <message>
+        <source>%1: no frames to start from</source>
+        <translation>%1: keine Frames, mit denen begonnen werden kann</translation>
+    </message>
+    <message>
+        <source>%1: the annotation of %2 is open already</source>
+        <translation>%1: die Annotation von %2 ist bereits geöffnet</translation>
+    </message>
 </context>
 <context>
     <name>xtas::DatasetTreeModel</name>
@@ -1312,6 +1324,34 @@ Wiederherstellen? (Nein verwirft die Sicherung; Abbrechen behält sie für spät
     <message>
         <source>%1 is trained, but its calibration failed (see the Jobs panel): it has no prediction sets. Use it for inference now?</source>
         <translation>%1 ist trainiert, aber die Kalibrierung ist fehlgeschlagen (siehe Bereich Aufträge): es hat keine Vorhersagemengen. Jetzt für die Inferenz verwenden?</translation>
+    </message>
+    <message>
+        <source>Start from the readable part (%1 of %2 frames labelled)</source>
+        <translation>Mit dem lesbaren Teil beginnen (%1 von %2 Frames beschriftet)</translation>
+    </message>
+    <message>
+        <source>Start from the readable part of %1</source>
+        <translation>Mit dem lesbaren Teil von %1 beginnen</translation>
+    </message>
+    <message>
+        <source>Start from the prediction</source>
+        <translation>Mit der Vorhersage beginnen</translation>
+    </message>
+    <message>
+        <source>Start empty</source>
+        <translation>Leer beginnen</translation>
+    </message>
+    <message>
+        <source>The label file cannot be used</source>
+        <translation>Die Label-Datei ist nicht verwendbar</translation>
+    </message>
+    <message>
+        <source>%1
+
+Start the annotation of %2 another way? The label file stays as it is; saving writes annotations/%2.json.</source>
+        <translation>%1
+
+Die Annotation von %2 anders beginnen? Die Label-Datei bleibt, wie sie ist; Speichern schreibt annotations/%2.json.</translation>
     </message>
 </context>
 <context>

@@ -62,6 +62,18 @@
         <source>%1: %2 frames, but the dataset declares %3 for stream %4</source>
         <translation>%1：%2 帧，但数据集为流 %4 声明了 %3 帧</translation>
     </message>
+    <message>
+        <source>%1: stream %2 has no label file</source>
+        <translation>%1:流 %2 没有标签文件</translation>
+    </message>
+    <message>
+        <source>%1: no frames to start from</source>
+        <translation>%1:没有可作为起点的帧</translation>
+    </message>
+    <message>
+        <source>%1: the annotation of %2 is open already</source>
+        <translation>%1:%2 的标注已打开</translation>
+    </message>
 </context>
 <context>
     <name>xtas::DatasetTreeModel</name>
@@ -1304,6 +1316,34 @@ Recover them? (No discards the autosave; Cancel keeps it for later.)</source>
     <message>
         <source>%1 is trained, but its calibration failed (see the Jobs panel): it has no prediction sets. Use it for inference now?</source>
         <translation>%1 已训练,但校准失败(见任务面板):没有预测集。现在用于推理吗?</translation>
+    </message>
+    <message>
+        <source>Start from the readable part (%1 of %2 frames labelled)</source>
+        <translation>从可读部分开始(%2 帧中已标注 %1 帧)</translation>
+    </message>
+    <message>
+        <source>Start from the readable part of %1</source>
+        <translation>从 %1 的可读部分开始</translation>
+    </message>
+    <message>
+        <source>Start from the prediction</source>
+        <translation>从预测开始</translation>
+    </message>
+    <message>
+        <source>Start empty</source>
+        <translation>从空白开始</translation>
+    </message>
+    <message>
+        <source>The label file cannot be used</source>
+        <translation>标签文件无法使用</translation>
+    </message>
+    <message>
+        <source>%1
+
+Start the annotation of %2 another way? The label file stays as it is; saving writes annotations/%2.json.</source>
+        <translation>%1
+
+以其他方式开始 %2 的标注吗?标签文件保持不变;保存时写入 annotations/%2.json。</translation>
     </message>
 </context>
 <context>

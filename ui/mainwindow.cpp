@@ -12,6 +12,7 @@
 #include "videopanel.h"
 
 #include <QAction>
+#include <QPushButton>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
@@ -43,6 +44,16 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     setWindowIcon(QIcon(QStringLiteral(":/xtas/icons/xtas.png")));
     m_prompt = [this](const QString &title, const QString &text, QMessageBox::StandardButtons buttons) {
         return QMessageBox::question(this, title, text, buttons);
+    };
+    m_choose = [this](const QString &title, const QString &text, const QStringList &answers) {
+        QMessageBox box(QMessageBox::Question, title, text, QMessageBox::NoButton, this);
+        std::vector<QAbstractButton *> buttons;
+        for (const QString &a : answers)
+            buttons.push_back(box.addButton(a, QMessageBox::AcceptRole));
+        box.addButton(QMessageBox::Cancel);
+        box.exec();
+        const auto it = std::find(buttons.begin(), buttons.end(), box.clickedButton());
+        return it == buttons.end() ? -1 : int(it - buttons.begin());
     };
 
     // Left: the dataset browser above the selected stream's details.
@@ -451,11 +462,57 @@ Expected<AnnotationEditor *> MainWindow::editorFor(const QString &stream)
 {
     const bool wasOpen = m_workspace->openEditor(stream) != nullptr;
     Expected<AnnotationEditor *> editor = m_workspace->editor(stream);
+    const StreamRef ref = m_dataset.find(stream);
+    // Only the label file can be started over: a broken annotation document is the user's work.
+    if (!editor && ref.isValid() && !m_dataset.stream(ref).labels.isEmpty() && !QFileInfo::exists(m_dataset.annotationPath(ref))) {
+        editor = offerFreshStart(stream, editor.error());
+        if (editor)
+            m_undoGroup->addStack((*editor)->undoStack());
+        return editor;
+    }
     if (editor && !wasOpen) {
         m_undoGroup->addStack((*editor)->undoStack());
         offerRecovery(*editor);
     }
     return editor;
+}
+
+Expected<AnnotationEditor *> MainWindow::offerFreshStart(const QString &stream, const QString &why)
+{
+    const StreamInfo &info = m_dataset.stream(m_dataset.find(stream));
+    struct Start {
+        QString answer;
+        AnnotationDocument doc;
+        QString step;
+    };
+    std::vector<Start> starts;
+    if (auto readable = m_workspace->readableLabels(stream)) {
+        const int frames = readable->frameCount;
+        starts.push_back({tr("Start from the readable part (%1 of %2 frames labelled)").arg(frames - readable->unlabelledFrames()).arg(frames),
+                          *readable, tr("Start from the readable part of %1").arg(QFileInfo(info.labels).fileName())});
+    }
+    const auto overlay = m_overlays.constFind(stream);
+    if (overlay != m_overlays.constEnd() && (info.frames < 0 || overlay->frameCount() == info.frames))
+        starts.push_back({tr("Start from the prediction"),
+                          AnnotationDocument::fromLabels(stream, overlay->prediction, Provenance::Model, QString(), QDateTime::currentDateTimeUtc()),
+                          tr("Start from the prediction")});
+    const int frames = info.frames >= 0 ? info.frames : !starts.empty() ? starts.front().doc.frameCount : -1;
+    if (frames > 0)
+        starts.push_back({tr("Start empty"), AnnotationDocument::empty(stream, frames), tr("Start empty")});
+    if (starts.empty())
+        return makeError(why);
+    QStringList answers;
+    for (const Start &s : starts)
+        answers << s.answer;
+    const int chosen = m_choose(tr("The label file cannot be used"),
+                                tr("%1\n\nStart the annotation of %2 another way? The label file stays as it is; saving writes "
+                                   "annotations/%2.json.").arg(why, stream),
+                                answers);
+    if (chosen < 0 || chosen >= int(starts.size()))
+        return makeError(why);
+    // An empty track is no undo step and nothing unsaved: the editor starts on it as it is.
+    const Start &start = starts[std::size_t(chosen)];
+    return m_workspace->startEditor(stream, start.doc, start.step);
 }
 
 void MainWindow::rebuildTracks()

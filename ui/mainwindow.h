@@ -70,6 +70,9 @@ public:
     bool loadSuggestions(const QString &file, QString *error = nullptr, bool quiet = false);
 
     void setPrompt(Prompt prompt) { m_prompt = std::move(prompt); }
+    // A question with named answers (buttons that say what they do): the index chosen, -1 for none.
+    using Choice = std::function<int(const QString &title, const QString &text, const QStringList &answers)>;
+    void setChoice(Choice choice) { m_choose = std::move(choice); }
 
     // Model in the loop. The model bundle used for inference (default: the dataset's models/).
     QString modelBundle() const { return m_bundle; }
@@ -195,8 +198,11 @@ private:
     void reloadDatasetFiles();
     bool askAboutRunningJobs();
     void rebuildReview();
-    // The editor of `stream`, opened on first use, offering an autosave of it back.
+    // The editor of `stream`, opened on first use, offering an autosave of it back. When the
+    // stream's label file cannot be used, offers to start from its readable part, a prediction or
+    // an empty track instead (`why`: the reason it cannot be used).
     Expected<AnnotationEditor *> editorFor(const QString &stream);
+    Expected<AnnotationEditor *> offerFreshStart(const QString &stream, const QString &why);
     // Review decisions go to annotations/review.json when their stream's annotation is saved.
     void writeReviewDecisions(const QStringList &savedStreams);
     void cancelJobsAndWait();
@@ -261,6 +267,7 @@ private:
     int m_playhead = 0;
     bool m_loop = false;
     Prompt m_prompt;
+    Choice m_choose;
     WorkbenchSettings m_settings;
     QString m_bundle;
     bool m_bundleCalibrated = false;

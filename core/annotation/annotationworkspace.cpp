@@ -1,5 +1,8 @@
 #include "annotation/annotationworkspace.h"
 
+#include "common/textio.h"
+#include "data/labelfile.h"
+
 #include <QFileInfo>
 
 namespace xtas {
@@ -61,6 +64,12 @@ Expected<AnnotationEditor *> AnnotationWorkspace::editor(const QString &stream)
     if (info.frames >= 0 && doc.frameCount != info.frames)
         return makeError(tr("%1: %2 frames, but the dataset declares %3 for stream %4")
                              .arg(QFileInfo::exists(path) ? path : m_dataset.absolutePath(info.labels)).arg(doc.frameCount).arg(info.frames).arg(stream));
+    return adopt(stream, doc);
+}
+
+AnnotationEditor *AnnotationWorkspace::adopt(const QString &stream, const AnnotationDocument &doc)
+{
+    const QString path = m_dataset.annotationPath(m_dataset.find(stream));
     auto *e = new AnnotationEditor(m_dataset.vocabulary, doc, path, this);
     e->setAuthor(m_author);
     connect(e, &AnnotationEditor::modifiedChanged, this, [this, stream](bool modified) {
@@ -74,6 +83,42 @@ Expected<AnnotationEditor *> AnnotationWorkspace::editor(const QString &stream)
     });
     connect(e, &AnnotationEditor::documentChanged, this, [this, stream] { Q_EMIT documentChanged(stream); });
     m_editors[stream] = e;
+    return e;
+}
+
+Expected<AnnotationDocument> AnnotationWorkspace::readableLabels(const QString &stream) const
+{
+    const StreamRef ref = m_dataset.find(stream);
+    if (!ref.isValid())
+        return makeError(tr("%1: no stream named %2").arg(m_dataset.root, stream));
+    const StreamInfo &info = m_dataset.stream(ref);
+    if (info.labels.isEmpty())
+        return makeError(tr("%1: stream %2 has no label file").arg(m_dataset.root, stream));
+    const QString path = m_dataset.absolutePath(info.labels);
+    auto bytes = readWholeFile(path);
+    if (!bytes)
+        return makeError(bytes.error());
+    FrameLabels labels = parseLabelText(*bytes, m_dataset.vocabulary).labels; // unknown labels are -1: unlabelled
+    if (info.frames >= 0)
+        labels.resize(std::size_t(info.frames), kUnlabelled);
+    if (labels.empty())
+        return makeError(tr("%1: no frames to start from").arg(path));
+    AnnotationDocument doc = AnnotationDocument::fromLabels(stream, labels, Provenance::Import, QString(), QFileInfo(path).lastModified().toUTC());
+    for (AnnotatedSegment &s : doc.segments)
+        if (s.label == kUnlabelled)
+            s = AnnotatedSegment{s.start, s.end, kUnlabelled, Provenance::Human, QString(), QDateTime()};
+    return doc;
+}
+
+Expected<AnnotationEditor *> AnnotationWorkspace::startEditor(const QString &stream, const AnnotationDocument &doc, const QString &what)
+{
+    if (openEditor(stream))
+        return makeError(tr("%1: the annotation of %2 is open already").arg(m_dataset.root, stream));
+    if (!m_dataset.find(stream).isValid())
+        return makeError(tr("%1: no stream named %2").arg(m_dataset.root, stream));
+    AnnotationEditor *e = adopt(stream, AnnotationDocument::empty(stream, doc.frameCount));
+    if (auto replaced = e->replace(doc, what); !replaced)
+        return makeError(replaced.error());
     return e;
 }
 

@@ -36,6 +36,14 @@ public:
     QStringList modifiedStreams() const;
     bool hasUnsavedChanges() const { return !modifiedStreams().isEmpty(); }
 
+    // A stream whose label file cannot be used (unknown labels, a wrong length) is not a dead end:
+    // the readable part of that file as a document (known labels kept, the others unlabelled,
+    // cut or padded with unlabelled frames to the declared frame count) ...
+    Expected<AnnotationDocument> readableLabels(const QString &stream) const;
+    // ... or any document (a prediction, an empty track) starts its editor: one undo step from an
+    // unlabelled track, so it is unsaved work and the label file is never touched.
+    Expected<AnnotationEditor *> startEditor(const QString &stream, const AnnotationDocument &doc, const QString &what);
+
     Expected<void> save(const QString &stream);
     // Saves every modified stream; the errors of those that failed (the others are saved).
     QStringList saveAll();
@@ -54,6 +62,8 @@ Q_SIGNALS:
     void documentChanged(const QString &stream);
 
 private:
+    AnnotationEditor *adopt(const QString &stream, const AnnotationDocument &doc);
+
     RecoveryStore m_store;
     Dataset m_dataset;
     std::map<QString, AnnotationEditor *> m_editors;
