@@ -324,6 +324,46 @@ private Q_SLOTS:
         QCOMPARE(e->document().unlabelledFrames(), 609);
     }
 
+    // Defect 9: a fine-tuning run that finished while the quit question was open stacked its own
+    // question on it; now it waits for the answer, and is asked once the window stays open.
+    void noQuestionStacksOnTheQuitQuestion()
+    {
+        QTemporaryDir dir;
+        const QString go = dir.filePath(QStringLiteral("go"));
+        const QString fake = dir.filePath(QStringLiteral("fake-xtas.sh"));
+        // A "training" that ends when the test says so (the child polls; the test never sleeps).
+        test::writeFile(fake, QStringLiteral("#!/bin/sh\nwhile [ ! -f '%1' ]; do sleep 0.02; done\n").arg(go).toUtf8());
+        QFile::setPermissions(fake, QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner);
+        qputenv("XTAS_CLI", fake.toUtf8());
+        MainWindow window{QString()};
+        QSignalSpy finished(window.jobs(), &JobQueue::jobFinished);
+        int open = 0, deepest = 0;
+        QStringList asked;
+        window.setPrompt([&](const QString &title, const QString &, QMessageBox::StandardButtons) {
+            ++open;
+            deepest = std::max(deepest, open);
+            asked << title;
+            if (title == QLatin1String("Jobs are running")) {
+                // The user reads the question while the run ends and its offer is posted.
+                test::writeFile(go, "");
+                finished.wait(60000);
+                QCoreApplication::processEvents();
+            }
+            --open;
+            return QMessageBox::No;
+        });
+        window.startTraining({QStringLiteral("train")}, dir.filePath(QStringLiteral("out")));
+        QVERIFY(!window.jobs()->unfinished().isEmpty());
+        QVERIFY(!window.close()); // "No": stay
+        qunsetenv("XTAS_CLI");
+        QCOMPARE(finished.size(), 1);
+        QCOMPARE(deepest, 1);
+        QCOMPARE(asked, (QStringList{QStringLiteral("Jobs are running"), QStringLiteral("Fine-tuning finished")}));
+        asked.clear();
+        QVERIFY(window.close()); // nothing runs any more: no question
+        QVERIFY(asked.isEmpty());
+    }
+
     // Defect 9: --help aborted without a display; it must print and exit.
     void helpNeedsNoDisplay()
     {

@@ -711,8 +711,10 @@ void MainWindow::closeEvent(QCloseEvent *event)
     // Both questions first; jobs are cancelled only once the window really closes.
     if (!askAboutRunningJobs() || !askToKeepChanges(tr("Quit"))) {
         event->ignore();
+        askDeferredQuestions(); // staying: what finished while we asked
         return;
     }
+    m_deferredQuestions.clear(); // quitting: nothing more to ask
     cancelJobsAndWait();
     QSettings store;
     m_settings.save(store);

@@ -197,6 +197,7 @@ private:
     void openExtractDialog();
     void reloadDatasetFiles();
     bool askAboutRunningJobs();
+    void askDeferredQuestions();
     void rebuildReview();
     // The editor of `stream`, opened on first use, offering an autosave of it back. When the
     // stream's label file cannot be used, offers to start from its readable part, a prediction or
@@ -268,6 +269,8 @@ private:
     bool m_loop = false;
     Prompt m_prompt;
     Choice m_choose;
+    bool m_askingToQuit = false;                          // the "jobs are running" question is open
+    std::vector<std::function<void()>> m_deferredQuestions; // questions that came up meanwhile
     WorkbenchSettings m_settings;
     QString m_bundle;
     bool m_bundleCalibrated = false;

@@ -221,11 +221,18 @@ bool MainWindow::runInferenceNow(const QStringList &streams, QString *error)
 Job *MainWindow::startTraining(const QStringList &arguments, const QString &outBundle, const QStringList &calibrate)
 {
     auto *job = new TrainJob(tr("Fine-tune %1").arg(QFileInfo(outBundle).fileName()), xtasProgram(), arguments, outBundle);
-    // Asked after the queue has started the next job, never holding it up.
+    // Asked after the queue has started the next job, never holding it up; while the quit
+    // question is open it waits for the answer (and is dropped when the window closes).
     const auto offer = [this](const QString &bundle, const QString &text) {
         QTimer::singleShot(0, this, [this, bundle, text] {
-            if (m_prompt(tr("Fine-tuning finished"), text, QMessageBox::Yes | QMessageBox::No) == QMessageBox::Yes)
-                setModelBundle(bundle);
+            auto ask = [this, bundle, text] {
+                if (m_prompt(tr("Fine-tuning finished"), text, QMessageBox::Yes | QMessageBox::No) == QMessageBox::Yes)
+                    setModelBundle(bundle);
+            };
+            if (m_askingToQuit)
+                m_deferredQuestions.push_back(ask);
+            else
+                ask();
         });
     };
     connect(job, &Job::finished, this, [this, job, calibrate, offer](bool ok) {
@@ -310,13 +317,22 @@ bool MainWindow::askAboutRunningJobs()
     QStringList titles;
     for (Job *j : running)
         titles << j->title();
+    m_askingToQuit = true;
     const auto answer = m_prompt(tr("Jobs are running"),
                                  tr("%1 still running or queued:\n%2\n\nCancel them and quit? (A cancelled training run keeps its last epoch.)")
                                      .arg(running.size()).arg(titles.join(QLatin1Char('\n'))),
                                  QMessageBox::Yes | QMessageBox::No);
-    if (answer != QMessageBox::Yes)
-        return false;
-    return true;
+    m_askingToQuit = false;
+    return answer == QMessageBox::Yes;
+}
+
+void MainWindow::askDeferredQuestions()
+{
+    // One question after the other, each asked once.
+    const std::vector<std::function<void()>> questions = std::move(m_deferredQuestions);
+    m_deferredQuestions.clear();
+    for (const auto &question : questions)
+        question();
 }
 
 void MainWindow::cancelJobsAndWait()
