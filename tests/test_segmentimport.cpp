@@ -450,7 +450,7 @@ private Q_SLOTS:
         QCOMPARE(runXtas({QStringLiteral("import")}).code, 2);
         const xtas::test::Run kind = runXtas(QStringList{QStringLiteral("import"), QStringLiteral("frames"), QStringLiteral("--csv"), a} + common);
         QCOMPARE(kind.code, 2);
-        QVERIFY2(kind.err.contains(QStringLiteral("\"segments\"")), qPrintable(kind.err));
+        QVERIFY2(kind.err.contains(QStringLiteral("expected the kind segments, eaf, csv or labelstudio")), qPrintable(kind.err));
         QCOMPARE(runXtas(segments + QStringList{QStringLiteral("--csv"), a, QStringLiteral("--fps"), QStringLiteral("30"),
                                                 QStringLiteral("--split"), QStringLiteral("train"), QStringLiteral("--out"), out}).code, 2);
         const xtas::test::Run fps = runXtas(segments + QStringList{QStringLiteral("--csv"), a} + common + QStringList{QStringLiteral("--fps"), QStringLiteral("29.97")});
