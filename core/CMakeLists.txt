@@ -97,7 +97,9 @@ add_library(xtas_ml STATIC
   ml/overlaypredictor.h ml/overlaypredictor.cpp
   ml/featureextractor.h ml/featureextractor.cpp
   ml/backboneprobe.h ml/backboneprobe.cpp
+  ml/device.h ml/device.cpp
   experiments/trainedbundle.h experiments/trainedbundle.cpp
+  experiments/experimentplan.h experiments/experimentplan.cpp
   experiments/transferexperiment.h experiments/transferexperiment.cpp
   experiments/conformalexperiment.h experiments/conformalexperiment.cpp
   experiments/intentionexperiment.h experiments/intentionexperiment.cpp

@@ -19,6 +19,7 @@ packages=(
   libopencv-dev libeigen3-dev libbenchmark-dev
   libtorch-dev libopenblas0-openmp
   python3 python3-numpy python3-yaml fonts-dejavu-core fonts-wqy-microhei
+  slurmctld slurmd slurm-client munge
   libxml2-utils
 )
 

@@ -82,6 +82,14 @@ get_filename_component(XTAS_QM_DIR "${XTAS_FIRST_QM}" DIRECTORY)
 target_compile_definitions(test_translations PRIVATE XTAS_LUPDATE="$<TARGET_FILE:Qt6::lupdate>" XTAS_QM_DIR="${XTAS_QM_DIR}")
 add_dependencies(test_translations xtas-workbench)
 
+xtas_add_test(test_experiment_plan SOURCES test_experiment_plan.cpp LIBS xtas_ml)
+add_dependencies(test_experiment_plan xtas)
+# A real one-node Slurm cluster (Debian's slurmctld, slurmd, munge) started and stopped by the test;
+# skips without root or the packages.
+xtas_add_test(test_slurm SOURCES test_slurm.cpp LIBS xtas_core)
+add_dependencies(test_slurm xtas)
+set_tests_properties(test_slurm PROPERTIES TIMEOUT 900)
+
 set_tests_properties(${XTAS_CORE_TESTS} PROPERTIES LABELS core)
 add_custom_target(core_tests DEPENDS ${XTAS_CORE_TESTS})
 add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${PROJECT_VERSION})

@@ -1,5 +1,7 @@
 #include "cliutil.h"
 
+#include "ml/device.h"
+
 #include <QRegularExpression>
 
 #include <csignal>
@@ -82,6 +84,24 @@ bool doubleOption(const QCommandLineParser &parser, const QString &name, double 
     }
     *value = v;
     return true;
+}
+
+QCommandLineOption deviceOption()
+{
+    return {QStringLiteral("device"), QStringLiteral("Where torch computes: cpu or cuda (default here: %1).").arg(defaultComputeDevice()), QStringLiteral("D")};
+}
+
+std::optional<int> applyDevice(const QCommandLineParser &parser, const QString &command)
+{
+    const QString name = parser.isSet(QStringLiteral("device")) ? parser.value(QStringLiteral("device")) : defaultComputeDevice();
+    if (name != QLatin1String("cpu") && name != QLatin1String("cuda"))
+        return usageError(parser, command, QStringLiteral("--device: expected cpu or cuda, got \"%1\"").arg(name));
+    if (auto ok = setComputeDevice(name); !ok) {
+        err() << "xtas " << command << ": " << ok.error() << "\n";
+        err().flush();
+        return 1;
+    }
+    return std::nullopt;
 }
 
 const std::atomic<bool> &interruptFlag() { return g_interrupted; }

@@ -28,6 +28,12 @@ int usageError(const QCommandLineParser &parser, const QString &command, const Q
 bool intOption(const QCommandLineParser &parser, const QString &name, int min, int max, int *value);
 bool doubleOption(const QCommandLineParser &parser, const QString &name, double min, double max, double *value);
 
+// --device cpu|cuda for the commands that run torch (default: cuda when the LibTorch in use has
+// it, else cpu), and applying it: nothing when it is set up, else the exit code after the message
+// (2: neither cpu nor cuda; 1: cuda with a LibTorch without CUDA, saying how to build with one).
+QCommandLineOption deviceOption();
+std::optional<int> applyDevice(const QCommandLineParser &parser, const QString &command);
+
 // Set by SIGINT/SIGTERM once installInterruptHandler() was called.
 const std::atomic<bool> &interruptFlag();
 void installInterruptHandler();

@@ -2,10 +2,14 @@
 #include "commands.h"
 
 #include "experiments/conformalexperiment.h"
+#include "experiments/experimentplan.h"
 #include "experiments/intentionexperiment.h"
 #include "experiments/mistakesexperiment.h"
 #include "experiments/transferexperiment.h"
+#include "ml/device.h"
 #include "ml/trainer.h"
+
+#include <QFileInfo>
 
 #include <QCoreApplication>
 
@@ -35,13 +39,128 @@ const auto logLine = [](const QString &line) {
     err().flush();
 };
 
+// The cluster options of an experiment: --slurm DIR, --sbatch-option, --no-submit, --run-index, --collect DIR.
+void addClusterOptions(QCommandLineParser &parser)
+{
+    parser.addOption({QStringLiteral("slurm"), QStringLiteral("Write DIR/submit.sbatch (a Slurm job array, one task per run; later waves in\n"
+                                                              "DIR/submit_2.sbatch ... after it) and submit it with sbatch (DIR is the --out folder)."),
+                      QStringLiteral("DIR")});
+    parser.addOption({QStringLiteral("sbatch-option"), QStringLiteral("One more #SBATCH line of the scripts (repeatable), e.g. --partition=gpu."), QStringLiteral("OPT")});
+    parser.addOption({QStringLiteral("no-submit"), QStringLiteral("With --slurm: write the scripts, print the sbatch commands, submit nothing.")});
+    parser.addOption({QStringLiteral("run-index"), QStringLiteral("Only run I of the plan (DIR/plan.json; what an array task runs), no table."), QStringLiteral("I")});
+    parser.addOption({QStringLiteral("collect"), QStringLiteral("Only build the tables from the finished runs in DIR (as --out DIR); every missing or\n"
+                                                                "unfinished run is named (exit 1)."), QStringLiteral("DIR")});
+    parser.addOption(deviceOption());
+}
+
+struct ClusterMode {
+    QString outDir;        // absolute
+    QString slurmDir;      // set with --slurm
+    QStringList sbatchOptions;
+    bool noSubmit = false;
+    int runIndex = -1;
+    bool collect = false;
+};
+
+// --out / --slurm / --collect name the folder (one of them, or the same one); --run-index goes with
+// --out. A usage error (2) otherwise.
+std::optional<int> parseClusterMode(const QCommandLineParser &parser, const QString &cmd, int threads, ClusterMode *mode)
+{
+    const QStringList dirs{QStringLiteral("out"), QStringLiteral("slurm"), QStringLiteral("collect")};
+    QString dir;
+    int given = 0;
+    for (const QString &d : dirs)
+        if (parser.isSet(d)) {
+            const QString abs = QFileInfo(parser.value(d)).absoluteFilePath();
+            if (!dir.isEmpty() && abs != dir)
+                return usageError(parser, cmd, QStringLiteral("--out, --slurm and --collect name the same folder; got %1 and %2").arg(dir, abs));
+            dir = abs;
+            ++given;
+        }
+    if (dir.isEmpty())
+        return usageError(parser, cmd, QStringLiteral("--out DIR (or --slurm DIR, --collect DIR) is required"));
+    mode->outDir = dir;
+    mode->collect = parser.isSet(QStringLiteral("collect"));
+    mode->noSubmit = parser.isSet(QStringLiteral("no-submit"));
+    mode->sbatchOptions = parser.values(QStringLiteral("sbatch-option"));
+    if (parser.isSet(QStringLiteral("slurm")))
+        mode->slurmDir = dir;
+    if (parser.isSet(QStringLiteral("run-index"))) {
+        bool ok = false;
+        mode->runIndex = parser.value(QStringLiteral("run-index")).toInt(&ok);
+        if (!ok || mode->runIndex < 0)
+            return usageError(parser, cmd, QStringLiteral("--run-index: expected a run index (0, 1, ...), got \"%1\"").arg(parser.value(QStringLiteral("run-index"))));
+    }
+    const int modes = int(!mode->slurmDir.isEmpty()) + int(mode->collect) + int(mode->runIndex >= 0);
+    if (modes > 1)
+        return usageError(parser, cmd, QStringLiteral("--slurm, --collect and --run-index go alone"));
+    if ((mode->noSubmit || !mode->sbatchOptions.isEmpty()) && mode->slurmDir.isEmpty())
+        return usageError(parser, cmd, QStringLiteral("--no-submit and --sbatch-option go with --slurm DIR"));
+    if (!mode->slurmDir.isEmpty() && threads <= 0)
+        return usageError(parser, cmd, QStringLiteral("--slurm needs --threads N: each task's --cpus-per-task, fixed so that torch is deterministic "
+                                                      "and the table equals a local run's with the same --threads"));
+    (void)given;
+    return std::nullopt;
+}
+
+// The options the experiment's every run depends on, in a fixed order with absolute paths: the
+// command recorded in the reports (the same for a local and a cluster run) and what each array task runs.
+QStringList canonicalArguments(const QString &which, const QList<QPair<QString, QString>> &values, const QString &outDir)
+{
+    QStringList a{QStringLiteral("experiment"), which};
+    for (const auto &[name, value] : values)
+        if (!value.isEmpty())
+            a << QStringLiteral("--") + name << value;
+    a << QStringLiteral("--out") << outDir;
+    return a;
+}
+
+// --slurm: the scripts, then sbatch unless --no-submit. Prints what it did and the collect command.
+int submitToSlurm(const ExperimentPlan &plan, const ClusterMode &mode, const QStringList &arguments, int threads, const QString &cmd)
+{
+    SlurmOptions so;
+    so.dir = mode.slurmDir;
+    so.program = QCoreApplication::applicationFilePath();
+    so.arguments = arguments;
+    so.threads = threads;
+    so.sbatchOptions = mode.sbatchOptions;
+    auto scripts = writeSlurmScripts(plan, so);
+    if (!scripts) {
+        err() << "xtas " << cmd << ": " << scripts.error() << "\n";
+        return 1;
+    }
+    QStringList collect{QStringLiteral("xtas")};
+    for (const QString &a : arguments.mid(0, arguments.size() - 2))
+        collect << shellQuote(a);
+    collect << QStringLiteral("--collect") << shellQuote(mode.slurmDir);
+    for (const SlurmArray &a : scripts->arrays)
+        out() << QStringLiteral("wrote %1: runs %2-%3\n").arg(a.script).arg(a.first).arg(a.last);
+    if (mode.noSubmit) {
+        out() << QStringLiteral("not submitted; submit with %1, which runs:\n").arg(scripts->wrapper);
+        for (const QString &c : scripts->commands)
+            out() << "  " << c << "\n";
+    } else {
+        auto ids = submitSlurmScripts(*scripts, logLine);
+        if (!ids) {
+            err() << "xtas " << cmd << ": " << ids.error() << "\n";
+            return 1;
+        }
+        out() << "submitted jobs: " << ids->join(QLatin1Char(' ')) << "\n";
+    }
+    out() << "when they have finished: " << collect.join(QLatin1Char(' ')) << "\n";
+    out().flush();
+    return 0;
+}
+
 int runTransfer(const QStringList &args)
 {
     QCommandLineParser parser;
     parser.setApplicationDescription(QStringLiteral(
         "The paper's Table 2 on the robot test split: Hand-Only (zero-shot), Robot-Only and Human-to-Robot\n"
         "(hand pretraining + fine-tuning), mean +- std over seeds, written to DIR/transfer.{md,csv,json} with the\n"
-        "exact commands of every run. Rerunning in the same DIR reuses finished runs and resumes interrupted ones."));
+        "exact commands of every run. Rerunning in the same DIR reuses finished runs and resumes interrupted ones.\n"
+        "The runs (DIR/plan.json): Hand-Only and Robot-Only of every seed, then Human-to-Robot of every seed; each\n"
+        "writes DIR/bundles/<run> and DIR/runs/<run>.json. --slurm DIR runs them as Slurm job arrays (docs/cluster.md)."));
     parser.addHelpOption();
     parser.addOption({QStringLiteral("data"), QStringLiteral("Dataset folder (hand_train/val, robot_train/val/test splits)."), QStringLiteral("DS")});
     parser.addOption({QStringLiteral("seeds"), QStringLiteral("Comma-separated seeds (42,123,456)."), QStringLiteral("LIST")});
@@ -52,33 +171,76 @@ int runTransfer(const QStringList &args)
     parser.addOption({QStringLiteral("out"), QStringLiteral("Output folder."), QStringLiteral("DIR")});
     parser.addOption({QStringLiteral("vlm"), QStringLiteral("Add the + VLM row: an endpoint, or simulate:accuracy=0.6."), QStringLiteral("URL")});
     parser.addOption({QStringLiteral("vlm-model"), QStringLiteral("Model name for a VLM endpoint."), QStringLiteral("NAME")});
-    if (auto code = parseArguments(parser, args, QStringLiteral("experiment transfer")))
+    addClusterOptions(parser);
+    const QString cmd = QStringLiteral("experiment transfer");
+    if (auto code = parseArguments(parser, args, cmd))
         return *code;
-    if (!parser.isSet(QStringLiteral("data")) || !parser.isSet(QStringLiteral("out")))
-        return usageError(parser, QStringLiteral("experiment transfer"), QStringLiteral("--data DS and --out DIR are required"));
+    if (!parser.isSet(QStringLiteral("data")))
+        return usageError(parser, cmd, QStringLiteral("--data DS and --out DIR are required"));
     TransferOptions o;
-    o.dataset = parser.value(QStringLiteral("data"));
-    o.outDir = parser.value(QStringLiteral("out"));
+    o.dataset = QFileInfo(parser.value(QStringLiteral("data"))).absoluteFilePath();
     o.vlmEndpoint = parser.value(QStringLiteral("vlm"));
     o.vlmModel = parser.value(QStringLiteral("vlm-model"));
-    if (auto code = parseSeeds(parser, QStringLiteral("experiment transfer"), &o.seeds))
+    if (auto code = parseSeeds(parser, cmd, &o.seeds))
         return *code;
     const QString arch = parser.isSet(QStringLiteral("arch")) ? parser.value(QStringLiteral("arch")) : QStringLiteral("mstcnpp");
     if (!ModelConfig::architectures().contains(arch))
-        return usageError(parser, QStringLiteral("experiment transfer"), QStringLiteral("--arch: unknown architecture"));
+        return usageError(parser, cmd, QStringLiteral("--arch: unknown architecture"));
     o.config = ModelConfig::defaults(arch);
     int threads = 0;
     if (!intOption(parser, QStringLiteral("epochs"), 1, 100000, &o.epochs) || !intOption(parser, QStringLiteral("batch"), 1, 1024, &o.batchSize) ||
         !intOption(parser, QStringLiteral("threads"), 1, 1024, &threads))
         return 2;
-    o.commandLine = QStringLiteral("xtas ") + QCoreApplication::arguments().mid(1).join(QLatin1Char(' '));
+    ClusterMode mode;
+    if (auto code = parseClusterMode(parser, cmd, threads, &mode))
+        return *code;
+    o.outDir = mode.outDir;
+    if (auto code = applyDevice(parser, cmd))
+        return *code;
+    QStringList seedList;
+    for (std::uint64_t s : o.seeds)
+        seedList << QString::number(s);
+    const QStringList arguments = canonicalArguments(QStringLiteral("transfer"),
+        {{QStringLiteral("data"), o.dataset}, {QStringLiteral("seeds"), seedList.join(QLatin1Char(','))},
+         {QStringLiteral("epochs"), QString::number(o.epochs)}, {QStringLiteral("batch"), QString::number(o.batchSize)},
+         {QStringLiteral("arch"), arch}, {QStringLiteral("threads"), threads > 0 ? QString::number(threads) : QString()},
+         {QStringLiteral("device"), computeDevice()}, {QStringLiteral("vlm"), o.vlmEndpoint}, {QStringLiteral("vlm-model"), o.vlmModel}},
+        o.outDir);
+    o.commandLine = QStringLiteral("xtas ") + arguments.join(QLatin1Char(' '));
+    const ExperimentPlan plan = transferPlan(o);
+    if (!mode.slurmDir.isEmpty())
+        return submitToSlurm(plan, mode, arguments, threads, cmd);
+    if (mode.collect) {
+        auto report = collectTransferExperiment(o);
+        if (!report) {
+            err() << "xtas " << cmd << ": " << report.error() << "\n";
+            return 1;
+        }
+        out() << report->markdown;
+        out().flush();
+        return 0;
+    }
     const int used = setTorchThreads(threads);
     installInterruptHandler();
-    err() << "xtas experiment transfer: " << o.seeds.size() << " seeds x 3 runs, " << o.epochs << " epochs, " << used << " threads\n";
+    if (mode.runIndex >= 0) {
+        if (std::size_t(mode.runIndex) >= plan.runs.size())
+            return usageError(parser, cmd, QStringLiteral("--run-index %1: the plan has runs 0 to %2").arg(mode.runIndex).arg(int(plan.runs.size()) - 1));
+        err() << "xtas " << cmd << ": run " << mode.runIndex << " of " << plan.runs.size() << " (" << plan.runs[std::size_t(mode.runIndex)].name
+              << "), " << o.epochs << " epochs, " << used << " threads on " << computeDevice() << "\n";
+        err().flush();
+        if (auto ok = runTransferRun(o, mode.runIndex, logLine, &interruptFlag()); !ok) {
+            err() << "xtas " << cmd << ": " << ok.error() << "\n";
+            return interruptFlag().load() ? 130 : 1;
+        }
+        out() << plan.runs[std::size_t(mode.runIndex)].name << ": done\n";
+        out().flush();
+        return 0;
+    }
+    err() << "xtas " << cmd << ": " << o.seeds.size() << " seeds x 3 runs, " << o.epochs << " epochs, " << used << " threads on " << computeDevice() << "\n";
     err().flush();
     auto report = runTransferExperiment(o, logLine, &interruptFlag());
     if (!report) {
-        err() << "xtas experiment transfer: " << report.error() << "\n";
+        err() << "xtas " << cmd << ": " << report.error() << "\n";
         return interruptFlag().load() ? 130 : 1;
     }
     out() << report->markdown;
@@ -144,10 +306,13 @@ int runIntention(const QStringList &args)
     parser.addOption({QStringLiteral("transfer"), QStringLiteral("Output folder of xtas experiment transfer (offline bundles)."), QStringLiteral("DIR")});
     parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("out"), QStringLiteral("Output folder."), QStringLiteral("DIR")});
+    parser.addOption(deviceOption());
     const QString cmd = QStringLiteral("experiment intention");
     if (auto code = parseArguments(parser, args, cmd))
         return *code;
     if (auto code = requireOptions(parser, cmd, {QStringLiteral("data"), QStringLiteral("out")}))
+        return *code;
+    if (auto code = applyDevice(parser, cmd))
         return *code;
     IntentionOptions o;
     o.dataset = parser.value(QStringLiteral("data"));

@@ -56,6 +56,9 @@ int runExtract(const QStringList &args)
         {QStringLiteral("clip-end"), QStringLiteral("Frame t is the LAST frame of its clip (t-15s .. t) instead of the 9th: causal\n"
                                                     "features for online use (xtas live, causal models).")},
         {QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")},
+        {QStringLiteral("shard"), QStringLiteral("With --data: only shard i of n (0 <= i < n): the streams sorted by name, every n-th from the\n"
+                                                 "i-th, for extraction arrays (--shard $SLURM_ARRAY_TASK_ID/n); shards may run at once."), QStringLiteral("i/n")},
+        deviceOption(),
     };
     parser.addOptions(options);
     const QString cmd = QStringLiteral("extract");
@@ -71,8 +74,22 @@ int runExtract(const QStringList &args)
         return usageError(parser, cmd, QStringLiteral("--out is required with --video"));
     if (data && (parser.isSet(QStringLiteral("out")) || parser.isSet(QStringLiteral("frames"))))
         return usageError(parser, cmd, QStringLiteral("--out and --frames go with --video; --data writes features/<stream>.npy"));
-    if (one && (parser.isSet(QStringLiteral("split")) || parser.isSet(QStringLiteral("overwrite"))))
-        return usageError(parser, cmd, QStringLiteral("--split and --overwrite go with --data"));
+    if (one && (parser.isSet(QStringLiteral("split")) || parser.isSet(QStringLiteral("overwrite")) || parser.isSet(QStringLiteral("shard"))))
+        return usageError(parser, cmd, QStringLiteral("--split, --overwrite and --shard go with --data"));
+    int shardIndex = 0, shardCount = 1;
+    if (parser.isSet(QStringLiteral("shard"))) {
+        const QString v = parser.value(QStringLiteral("shard"));
+        const QStringList parts = v.split(QLatin1Char('/'));
+        bool okI = false, okN = false;
+        if (parts.size() == 2) {
+            shardIndex = parts[0].trimmed().toInt(&okI);
+            shardCount = parts[1].trimmed().toInt(&okN);
+        }
+        if (!okI || !okN || shardCount < 1 || shardIndex < 0 || shardIndex >= shardCount)
+            return usageError(parser, cmd, QStringLiteral("--shard: expected i/n with 0 <= i < n (e.g. 0/4), got \"%1\"").arg(v));
+    }
+    if (auto code = applyDevice(parser, cmd))
+        return *code;
     ExtractOptions o;
     int threads = 0, frames = -1;
     if (!intOption(parser, QStringLiteral("stride"), 1, 64, &o.stride) || !intOption(parser, QStringLiteral("crop"), 8, 2048, &o.crop) ||
@@ -146,6 +163,8 @@ int runExtract(const QStringList &args)
     DatasetExtractOptions dopt;
     dopt.split = parser.value(QStringLiteral("split"));
     dopt.overwrite = parser.isSet(QStringLiteral("overwrite"));
+    dopt.shardIndex = shardIndex;
+    dopt.shardCount = shardCount;
     int lastStream = -1;
     const auto progress = [&](const DatasetExtractProgress &p) {
         if (p.streamIndex != lastStream) {

@@ -50,6 +50,7 @@ void addModelOptions(QCommandLineParser &parser)
     parser.addOption({QStringLiteral("data"), QStringLiteral("Dataset folder."), QStringLiteral("DS")});
     parser.addOption({QStringLiteral("split"), QStringLiteral("Split to run on (e.g. robot_test)."), QStringLiteral("S")});
     parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
+    parser.addOption(deviceOption());
 }
 
 } // namespace
@@ -68,6 +69,8 @@ int runPredict(const QStringList &args)
     if (auto code = parseArguments(parser, args, QStringLiteral("predict")))
         return *code;
     if (auto code = requireOptions(parser, QStringLiteral("predict"), {QStringLiteral("model"), QStringLiteral("data"), QStringLiteral("split"), QStringLiteral("out")}))
+        return *code;
+    if (auto code = applyDevice(parser, QStringLiteral("predict")))
         return *code;
     auto loaded = load(parser, QStringLiteral("predict"), false);
     if (!loaded)
@@ -150,6 +153,8 @@ int runEval(const QStringList &args)
     if (auto code = parseArguments(parser, args, QStringLiteral("eval")))
         return *code;
     if (auto code = requireOptions(parser, QStringLiteral("eval"), {QStringLiteral("model"), QStringLiteral("data"), QStringLiteral("split")}))
+        return *code;
+    if (auto code = applyDevice(parser, QStringLiteral("eval")))
         return *code;
     auto loaded = load(parser, QStringLiteral("eval"), true);
     if (!loaded)

@@ -1,4 +1,5 @@
 #include "cliutil.h"
+#include "ml/device.h"
 #include "commands.h"
 
 #include "data/dataset.h"
@@ -39,11 +40,14 @@ int runTrain(const QStringList &args)
         {QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")},
         {QStringLiteral("out"), QStringLiteral("Bundle folder to write."), QStringLiteral("BUNDLE")},
         {QStringLiteral("resume"), QStringLiteral("Continue the interrupted run in --out.")},
+        deviceOption(),
     };
     parser.addOptions(options);
     if (auto code = parseArguments(parser, args, QStringLiteral("train")))
         return *code;
     if (auto code = requireOptions(parser, QStringLiteral("train"), {QStringLiteral("data"), QStringLiteral("out")}))
+        return *code;
+    if (auto code = applyDevice(parser, QStringLiteral("train")))
         return *code;
 
     const QString arch = parser.value(QStringLiteral("arch")).isEmpty() ? QStringLiteral("mstcnpp") : parser.value(QStringLiteral("arch"));
@@ -108,10 +112,10 @@ int runTrain(const QStringList &args)
 
     const int usedThreads = setTorchThreads(threads);
     installInterruptHandler();
-    err() << QStringLiteral("xtas train: %1 on %2 (%3 streams, %4 frames), %5 epochs, seed %6, %7 threads -> %8\n")
+    err() << QStringLiteral("xtas train: %1 on %2 (%3 streams, %4 frames), %5 epochs, seed %6, %7 threads on %9 -> %8\n")
                  .arg((train.initBundle.isEmpty() ? arch : QStringLiteral("fine-tuning %1").arg(train.initBundle)) +
                           (train.causal ? QStringLiteral(" (causal)") : QString()), trainSplit)
-                 .arg(trainSet->names.size()).arg(trainSet->frames()).arg(train.recipe.epochs).arg(seed).arg(usedThreads).arg(train.outDir);
+                 .arg(trainSet->names.size()).arg(trainSet->frames()).arg(train.recipe.epochs).arg(seed).arg(usedThreads).arg(train.outDir).arg(computeDevice());
     err().flush();
     QElapsedTimer timer;
     timer.start();

@@ -1,6 +1,7 @@
 #include "experiments/transferexperiment.h"
 
 #include "common/atomicfile.h"
+#include "common/textio.h"
 #include "data/dataset.h"
 #include "eval/seedstats.h"
 #include "experiments/trainedbundle.h"
@@ -16,32 +17,11 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 
+#include <map>
+
 namespace xtas {
 
 namespace {
-
-struct Splits {
-    TrainingSet handTrain, handVal, robotTrain, robotVal;
-};
-
-Expected<Splits> loadSplits(const Dataset &ds)
-{
-    Splits s;
-    const std::pair<QString, TrainingSet *> wanted[] = {{QStringLiteral("hand_train"), &s.handTrain},
-                                                        {QStringLiteral("hand_val"), &s.handVal},
-                                                        {QStringLiteral("robot_train"), &s.robotTrain},
-                                                        {QStringLiteral("robot_val"), &s.robotVal}};
-    for (const auto &[name, set] : wanted) {
-        auto loaded = loadTrainingSet(ds, name);
-        if (!loaded)
-            return Error{loaded.error()};
-        *set = std::move(*loaded);
-    }
-    // The test split is read when the models are evaluated; fail before any training if it is empty.
-    if (ds.streamsInSplit(QStringLiteral("robot_test")).empty())
-        return makeError(QStringLiteral("%1: the split \"robot_test\" has no streams").arg(ds.root));
-    return s;
-}
 
 // Edit, F1@10, F1@25, F1@50, Acc: the paper's column order.
 std::vector<double> columns(const SegmentationScores &s) { return {s.edit, s.f1[0], s.f1[1], s.f1[2], s.accuracy}; }
@@ -88,95 +68,257 @@ Expected<SegmentationScores> evaluateWithVlm(const QString &bundle, const Datase
 
 } // namespace
 
-Expected<TransferReport> runTransferExperiment(const TransferOptions &options, const std::function<void(const QString &)> &log,
-                                               const std::atomic<bool> *cancel)
+namespace {
+
+struct Method {
+    QString name, key, domain;
+    bool fromHand;
+};
+
+const Method kMethods[] = {
+    {QStringLiteral("Hand-Only"), QStringLiteral("hand_only"), QStringLiteral("hand"), false},
+    {QStringLiteral("Robot-Only"), QStringLiteral("robot_only"), QStringLiteral("robot"), false},
+    {QStringLiteral("Human-to-Robot"), QStringLiteral("human_to_robot"), QStringLiteral("robot"), true},
+};
+
+// Run i of the plan: which method and seed.
+struct RunSpec {
+    const Method *method = nullptr;
+    std::uint64_t seed = 0;
+    QString name;
+};
+
+std::vector<RunSpec> transferRuns(const TransferOptions &options)
 {
+    std::vector<RunSpec> runs;
+    for (int wave = 0; wave < 2; ++wave)
+        for (const std::uint64_t seed : options.seeds)
+            for (const Method &m : kMethods)
+                if (m.fromHand == (wave == 1))
+                    runs.push_back({&m, seed, QStringLiteral("%1_s%2").arg(m.key).arg(seed)});
+    return runs;
+}
+
+QString runFile(const QDir &out, const QString &name) { return out.filePath(QStringLiteral("runs/%1.json").arg(name)); }
+
+SegmentationScores scoresFromJson(const QJsonObject &o)
+{
+    SegmentationScores s;
+    s.accuracy = o.value(QStringLiteral("acc")).toDouble();
+    s.edit = o.value(QStringLiteral("edit")).toDouble();
+    s.f1 = {o.value(QStringLiteral("f1_10")).toDouble(), o.value(QStringLiteral("f1_25")).toDouble(), o.value(QStringLiteral("f1_50")).toDouble()};
+    s.videos = o.value(QStringLiteral("videos")).toInt();
+    s.frames = qint64(o.value(QStringLiteral("frames")).toDouble());
+    return s;
+}
+
+// What a run file must say to belong to these options.
+QJsonObject runKey(const TransferOptions &options, const RunSpec &run)
+{
+    return {{QStringLiteral("run"), run.name},
+            {QStringLiteral("seed"), double(run.seed)},
+            {QStringLiteral("epochs"), options.epochs},
+            {QStringLiteral("batch"), options.batchSize},
+            {QStringLiteral("arch"), options.config.arch},
+            {QStringLiteral("vlm_endpoint"), options.vlmEndpoint},
+            {QStringLiteral("vlm_model"), options.vlmModel}};
+}
+
+} // namespace
+
+ExperimentPlan transferPlan(const TransferOptions &options)
+{
+    ExperimentPlan plan;
+    plan.experiment = QStringLiteral("transfer");
+    const std::vector<RunSpec> runs = transferRuns(options);
+    for (const RunSpec &r : runs) {
+        PlannedRun p{r.name, QStringLiteral("%1, seed %2").arg(r.method->name).arg(r.seed), {}};
+        if (r.method->fromHand)
+            for (std::size_t i = 0; i < runs.size(); ++i)
+                if (runs[i].seed == r.seed && runs[i].method->key == QLatin1String("hand_only"))
+                    p.after.push_back(int(i));
+        plan.runs.push_back(p);
+    }
+    return plan;
+}
+
+Expected<void> runTransferRun(const TransferOptions &options, int index, const std::function<void(const QString &)> &log,
+                              const std::atomic<bool> *cancel)
+{
+    const std::vector<RunSpec> runs = transferRuns(options);
+    if (index < 0 || std::size_t(index) >= runs.size())
+        return makeError(QStringLiteral("--run-index %1: the transfer experiment has runs 0 to %2").arg(index).arg(int(runs.size()) - 1));
+    const RunSpec &run = runs[std::size_t(index)];
+    const Method &m = *run.method;
+    const std::uint64_t seed = run.seed;
     auto ds = Dataset::open(options.dataset);
     if (!ds)
         return Error{ds.error()};
-    auto splits = loadSplits(*ds);
-    if (!splits)
-        return Error{splits.error()};
+    // The test split is read when the model is evaluated; fail before any training if it is empty.
+    if (ds->streamsInSplit(QStringLiteral("robot_test")).empty())
+        return makeError(QStringLiteral("%1: the split \"robot_test\" has no streams").arg(ds->root));
+    auto train = loadTrainingSet(*ds, m.domain + QStringLiteral("_train"));
+    if (!train)
+        return Error{train.error()};
+    auto val = loadTrainingSet(*ds, m.domain + QStringLiteral("_val"));
+    if (!val)
+        return Error{val.error()};
     const QDir out(options.outDir);
-    if (!QDir().mkpath(out.path()))
-        return makeError(QStringLiteral("%1: cannot create the folder").arg(options.outDir));
+    if (!QDir().mkpath(out.filePath(QStringLiteral("runs"))))
+        return makeError(QStringLiteral("%1: cannot create the folder").arg(out.filePath(QStringLiteral("runs"))));
 
-    struct Method {
-        QString name, key;
-        const TrainingSet *train, *val;
-        QString domain;
-        bool fromHand;
-    };
-    const Method methods[] = {
-        {QStringLiteral("Hand-Only"), QStringLiteral("hand_only"), &splits->handTrain, &splits->handVal, QStringLiteral("hand"), false},
-        {QStringLiteral("Robot-Only"), QStringLiteral("robot_only"), &splits->robotTrain, &splits->robotVal, QStringLiteral("robot"), false},
-        {QStringLiteral("Human-to-Robot"), QStringLiteral("human_to_robot"), &splits->robotTrain, &splits->robotVal, QStringLiteral("robot"), true},
-    };
-    TransferReport report;
-    for (const Method &m : methods)
-        report.rows.push_back({m.name, {}, {}, {}});
-    std::unique_ptr<VlmBackend> vlm;
-    if (!options.vlmEndpoint.isEmpty()) {
+    const QString what = QStringLiteral("%1, seed %2").arg(m.name).arg(seed);
+    const QString bundle = out.filePath(QStringLiteral("bundles/%1").arg(run.name));
+    const QString handBundle = out.filePath(QStringLiteral("bundles/hand_only_s%1").arg(seed));
+    if (m.fromHand) {
+        auto hand = ModelBundle::read(handBundle);
+        if (!hand || hand->state != QLatin1String("complete"))
+            return makeError(QStringLiteral("%1 needs the finished Hand-Only run of seed %2 (hand_only_s%2), and %3 %4")
+                                 .arg(what).arg(seed).arg(handBundle, hand ? QStringLiteral("is %1").arg(hand->state) : QStringLiteral("is not there")));
+    }
+    QString command = QStringLiteral("xtas train --data %1 --domain %2 --split train --val val --arch %3 --epochs %4 --seed %5")
+                          .arg(ds->root, m.domain, options.config.arch).arg(options.epochs).arg(seed);
+    if (options.batchSize > 1)
+        command += QStringLiteral(" --batch %1").arg(options.batchSize);
+    if (m.fromHand)
+        command += QStringLiteral(" --init %1").arg(handBundle);
+    command += QStringLiteral(" --out %1").arg(bundle);
+    TrainOptions t;
+    t.config = options.config;
+    t.config.featureDim = train->featureDim();
+    t.recipe.epochs = options.epochs;
+    t.recipe.warmupEpochs = std::min(t.recipe.warmupEpochs, options.epochs);
+    t.recipe.seed = seed;
+    t.recipe.batchSize = options.batchSize;
+    t.outDir = bundle;
+    t.initBundle = m.fromHand ? handBundle : QString();
+    t.data = {{QStringLiteral("dataset"), ds->root}, {QStringLiteral("domain"), m.domain},
+              {QStringLiteral("split"), m.domain + QStringLiteral("_train")},
+              {QStringLiteral("experiment"), QStringLiteral("transfer")}};
+    if (auto ok = ensureTrained(*train, &*val, ds->vocabulary, t, what, log, cancel); !ok)
+        return Error{ok.error()};
+    auto scores = evaluate(bundle, *ds);
+    if (!scores)
+        return Error{scores.error()};
+    log(QStringLiteral("%1 on robot_test: Edit %2 F1@50 %3 Acc %4").arg(what).arg(scores->edit, 0, 'f', 2).arg(scores->f1[2], 0, 'f', 2).arg(scores->accuracy, 0, 'f', 2));
+    auto trained = ModelBundle::read(bundle);
+    if (!trained)
+        return Error{trained.error()};
+    QJsonObject record = runKey(options, run);
+    record.insert(QStringLiteral("experiment"), QStringLiteral("transfer"));
+    record.insert(QStringLiteral("index"), index);
+    record.insert(QStringLiteral("method"), m.name);
+    record.insert(QStringLiteral("bundle"), bundle);
+    record.insert(QStringLiteral("model_sha256"), trained->sha256(QStringLiteral("model.pt")));
+    record.insert(QStringLiteral("command"), command);
+    record.insert(QStringLiteral("scores"), scores->toJson());
+    if (!options.vlmEndpoint.isEmpty() && m.fromHand) {
         VlmOptions vlmOptions;
         vlmOptions.model = options.vlmModel;
         vlmOptions.cacheDir = out.filePath(QStringLiteral("vlm-cache"));
         auto backend = makeVlmBackend(options.vlmEndpoint, vlmOptions, ds->vocabulary);
         if (!backend)
             return Error{backend.error()};
-        vlm = std::move(*backend);
-        report.rows.push_back({QStringLiteral("+ VLM") + (vlm->needsImages() ? QString() : QStringLiteral(" (simulated)")), {}, {}, {}});
+        auto corrected = evaluateWithVlm(bundle, *ds, **backend);
+        if (!corrected)
+            return Error{corrected.error()};
+        log(QStringLiteral("+ VLM, seed %1 on robot_test: Edit %2 F1@50 %3 Acc %4 (%5)")
+                .arg(seed).arg(corrected->edit, 0, 'f', 2).arg(corrected->f1[2], 0, 'f', 2).arg(corrected->accuracy, 0, 'f', 2).arg((*backend)->describe()));
+        record.insert(QStringLiteral("vlm"), QJsonObject{
+            {QStringLiteral("method"), QStringLiteral("+ VLM") + ((*backend)->needsImages() ? QString() : QStringLiteral(" (simulated)"))},
+            {QStringLiteral("describe"), (*backend)->describe()},
+            {QStringLiteral("scores"), corrected->toJson()},
+            {QStringLiteral("command"), QStringLiteral("xtas predict --model %1 --data %2 --split robot_test --out PRED && "
+                                                       "xtas vlm --data %2 --pred PRED --split robot_test --endpoint %3 --accept edit-safe --out VLM")
+                                            .arg(bundle, ds->root, options.vlmEndpoint)}});
     }
+    return writeFileAtomically(runFile(out, run.name), QJsonDocument(record).toJson(QJsonDocument::Indented));
+}
 
-    for (const std::uint64_t seed : options.seeds) {
-        for (std::size_t r = 0; r < std::size(methods); ++r) {
-            const Method &m = methods[r];
-            const QString bundle = out.filePath(QStringLiteral("bundles/%1_s%2").arg(m.key).arg(seed));
-            const QString handBundle = out.filePath(QStringLiteral("bundles/hand_only_s%1").arg(seed));
-            QString command = QStringLiteral("xtas train --data %1 --domain %2 --split train --val val --arch %3 --epochs %4 --seed %5")
-                                  .arg(ds->root, m.domain, options.config.arch).arg(options.epochs).arg(seed);
-            if (options.batchSize > 1)
-                command += QStringLiteral(" --batch %1").arg(options.batchSize);
-            if (m.fromHand)
-                command += QStringLiteral(" --init %1").arg(handBundle);
-            command += QStringLiteral(" --out %1").arg(bundle);
-            TrainOptions t;
-            t.config = options.config;
-            t.config.featureDim = m.train->featureDim();
-            t.recipe.epochs = options.epochs;
-            t.recipe.warmupEpochs = std::min(t.recipe.warmupEpochs, options.epochs);
-            t.recipe.seed = seed;
-            t.recipe.batchSize = options.batchSize;
-            t.outDir = bundle;
-            t.initBundle = m.fromHand ? handBundle : QString();
-            t.data = {{QStringLiteral("dataset"), ds->root}, {QStringLiteral("domain"), m.domain},
-                      {QStringLiteral("split"), m.domain + QStringLiteral("_train")},
-                      {QStringLiteral("experiment"), QStringLiteral("transfer")}};
-            if (auto ok = ensureTrained(*m.train, m.val, ds->vocabulary, t, QStringLiteral("%1, seed %2").arg(m.name).arg(seed), log, cancel); !ok)
-                return Error{ok.error()};
-            auto scores = evaluate(bundle, *ds);
-            if (!scores)
-                return Error{scores.error()};
-            log(QStringLiteral("%1, seed %2 on robot_test: Edit %3 F1@50 %4 Acc %5")
-                    .arg(m.name).arg(seed).arg(scores->edit, 0, 'f', 2).arg(scores->f1[2], 0, 'f', 2).arg(scores->accuracy, 0, 'f', 2));
+Expected<TransferReport> runTransferExperiment(const TransferOptions &options, const std::function<void(const QString &)> &log,
+                                               const std::atomic<bool> *cancel)
+{
+    const ExperimentPlan plan = transferPlan(options);
+    for (int i = 0; i < int(plan.runs.size()); ++i)
+        if (auto ok = runTransferRun(options, i, log, cancel); !ok)
+            return Error{ok.error()};
+    return collectTransferExperiment(options);
+}
+
+Expected<TransferReport> collectTransferExperiment(const TransferOptions &options)
+{
+    auto ds = Dataset::open(options.dataset);
+    if (!ds)
+        return Error{ds.error()};
+    const QDir out(options.outDir);
+    const std::vector<RunSpec> runs = transferRuns(options);
+    std::map<QString, QJsonObject> records;
+    QStringList missing;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        const RunSpec &run = runs[i];
+        const QString path = runFile(out, run.name);
+        const QString bundlePath = out.filePath(QStringLiteral("bundles/%1").arg(run.name));
+        auto bundle = ModelBundle::read(bundlePath);
+        const QString bundleState = bundle ? QStringLiteral("bundle %1 after %2 of %3 epochs").arg(bundle->state).arg(bundle->history.size()).arg(bundle->recipe.epochs)
+                                           : QStringLiteral("no bundle");
+        auto bytes = readWholeFile(path, 16 << 20);
+        if (!bytes) {
+            missing << QStringLiteral("%1 (run %2: no %3; %4)").arg(run.name).arg(i).arg(path, bundleState);
+            continue;
+        }
+        QJsonParseError perr;
+        const QJsonObject o = QJsonDocument::fromJson(*bytes, &perr).object();
+        if (perr.error != QJsonParseError::NoError) {
+            missing << QStringLiteral("%1 (run %2: %3 at offset %4: %5)").arg(run.name).arg(i).arg(path).arg(perr.offset).arg(perr.errorString());
+            continue;
+        }
+        const QJsonObject key = runKey(options, run);
+        QStringList other;
+        for (auto it = key.begin(); it != key.end(); ++it)
+            if (o.value(it.key()) != it.value())
+                other << QStringLiteral("%1 %2, not %3").arg(it.key(), o.value(it.key()).toVariant().toString(), it.value().toVariant().toString());
+        if (!other.isEmpty()) {
+            missing << QStringLiteral("%1 (run %2: %3 was made with other options: %4)").arg(run.name).arg(i).arg(path, other.join(QStringLiteral("; ")));
+            continue;
+        }
+        if (!bundle || bundle->state != QLatin1String("complete") || bundle->sha256(QStringLiteral("model.pt")) != o.value(QStringLiteral("model_sha256")).toString()) {
+            missing << QStringLiteral("%1 (run %2: %3 does not describe the weights in %4 now; %5)").arg(run.name).arg(i).arg(path, bundlePath, bundleState);
+            continue;
+        }
+        if (!options.vlmEndpoint.isEmpty() && run.method->fromHand && !o.value(QStringLiteral("vlm")).isObject()) {
+            missing << QStringLiteral("%1 (run %2: %3 has no + VLM scores)").arg(run.name).arg(i).arg(path);
+            continue;
+        }
+        records.emplace(run.name, o);
+    }
+    if (!missing.isEmpty())
+        return makeError(QStringLiteral("%1: %2 of %3 runs of the transfer experiment have not finished: %4. Run them (xtas experiment transfer ... "
+                                        "--run-index I, the same options), or look at %5 for a cluster's logs")
+                             .arg(options.outDir).arg(missing.size()).arg(runs.size()).arg(missing.join(QStringLiteral(", ")), out.filePath(QStringLiteral("logs"))));
+
+    TransferReport report;
+    for (const Method &m : kMethods)
+        report.rows.push_back({m.name, {}, {}, {}});
+    QString vlmDescription;
+    for (const std::uint64_t seed : options.seeds)
+        for (std::size_t r = 0; r < std::size(kMethods); ++r) {
+            const QJsonObject &o = records.at(QStringLiteral("%1_s%2").arg(kMethods[r].key).arg(seed));
             TransferRow &row = report.rows[r];
-            row.perSeed.push_back(*scores);
-            row.bundles.push_back(bundle);
-            row.commands.push_back(command);
-            if (vlm && m.fromHand) {
-                auto corrected = evaluateWithVlm(bundle, *ds, *vlm);
-                if (!corrected)
-                    return Error{corrected.error()};
-                log(QStringLiteral("+ VLM, seed %1 on robot_test: Edit %2 F1@50 %3 Acc %4 (%5)")
-                        .arg(seed).arg(corrected->edit, 0, 'f', 2).arg(corrected->f1[2], 0, 'f', 2).arg(corrected->accuracy, 0, 'f', 2).arg(vlm->describe()));
+            row.perSeed.push_back(scoresFromJson(o.value(QStringLiteral("scores")).toObject()));
+            row.bundles.push_back(o.value(QStringLiteral("bundle")).toString());
+            row.commands.push_back(o.value(QStringLiteral("command")).toString());
+            if (!options.vlmEndpoint.isEmpty() && kMethods[r].fromHand) {
+                const QJsonObject v = o.value(QStringLiteral("vlm")).toObject();
+                if (report.rows.size() == std::size(kMethods))
+                    report.rows.push_back({v.value(QStringLiteral("method")).toString(), {}, {}, {}});
+                vlmDescription = v.value(QStringLiteral("describe")).toString();
                 TransferRow &vlmRow = report.rows.back();
-                vlmRow.perSeed.push_back(*corrected);
-                vlmRow.bundles.push_back(bundle);
-                vlmRow.commands.push_back(QStringLiteral("xtas predict --model %1 --data %2 --split robot_test --out PRED && "
-                                                         "xtas vlm --data %2 --pred PRED --split robot_test --endpoint %3 --accept edit-safe --out VLM")
-                                              .arg(bundle, ds->root, options.vlmEndpoint));
+                vlmRow.perSeed.push_back(scoresFromJson(v.value(QStringLiteral("scores")).toObject()));
+                vlmRow.bundles.push_back(o.value(QStringLiteral("bundle")).toString());
+                vlmRow.commands.push_back(v.value(QStringLiteral("command")).toString());
             }
         }
-    }
+    const bool vlm = !options.vlmEndpoint.isEmpty();
 
     // Reports.
     QStringList seedList;
@@ -188,7 +330,7 @@ Expected<TransferReport> runTransferExperiment(const TransferOptions &options, c
               .arg(ds->root, synthetic ? QStringLiteral(" (**synthetic data**, `xtas synth`)") : QString(), seedList.join(QStringLiteral(", ")))
               .arg(options.epochs).arg(options.config.arch);
     if (vlm)
-        md += QStringLiteral("The + VLM row: %1; edit-safe acceptance (an audit rule that uses the ground truth).\n\n").arg(vlm->describe());
+        md += QStringLiteral("The + VLM row: %1; edit-safe acceptance (an audit rule that uses the ground truth).\n\n").arg(vlmDescription);
     md += QStringLiteral("| Method | Edit | F1@10 | F1@25 | F1@50 | Acc |\n|---|---|---|---|---|---|\n");
     QString csv = QStringLiteral("method,seed,edit,f1_10,f1_25,f1_50,acc\n");
     QJsonArray rowsJson;
@@ -233,7 +375,7 @@ Expected<TransferReport> runTransferExperiment(const TransferOptions &options, c
                            {QStringLiteral("config"), options.config.toJson()},
                            {QStringLiteral("command"), options.commandLine},
                            {QStringLiteral("test_split"), QStringLiteral("robot_test")},
-                           {QStringLiteral("vlm"), vlm ? QJsonValue(vlm->describe()) : QJsonValue()},
+                           {QStringLiteral("vlm"), vlm ? QJsonValue(vlmDescription) : QJsonValue()},
                            {QStringLiteral("rows"), rowsJson}};
     report.markdown = md;
     report.csv = csv;

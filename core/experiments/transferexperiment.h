@@ -8,6 +8,7 @@
 
 #include "common/expected.h"
 #include "eval/metrics.h"
+#include "experiments/experimentplan.h"
 #include "ml/modelconfig.h"
 
 #include <QString>
@@ -47,7 +48,22 @@ struct TransferReport {
     QByteArray json;
 };
 
-// `log` receives progress lines (runs starting and ending, every training epoch).
+// The runs (experimentplan.h): wave 1 Hand-Only and Robot-Only of every seed, wave 2 Human-to-Robot of
+// every seed, each after its seed's Hand-Only run. Bundles are DIR/bundles/<name>.
+ExperimentPlan transferPlan(const TransferOptions &options);
+
+// Run `index` of the plan: trains (or reuses / resumes) its bundle, scores it on robot_test (and
+// with the VLM for Human-to-Robot when asked) and writes DIR/runs/<name>.json. An error when the
+// run it needs has not finished.
+Expected<void> runTransferRun(const TransferOptions &options, int index, const std::function<void(const QString &)> &log,
+                              const std::atomic<bool> *cancel = nullptr);
+
+// The tables from DIR/runs/*.json, written to DIR/transfer.{md,csv,json}. An error listing every
+// run that is missing, unfinished or was made with other options.
+Expected<TransferReport> collectTransferExperiment(const TransferOptions &options);
+
+// Every run in order, then collect. `log` receives progress lines (runs starting and ending,
+// every training epoch).
 Expected<TransferReport> runTransferExperiment(const TransferOptions &options, const std::function<void(const QString &)> &log,
                                                const std::atomic<bool> *cancel = nullptr);
 

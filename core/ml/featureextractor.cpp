@@ -3,6 +3,7 @@
 #include "common/atomicfile.h"
 #include "data/datasetmanifest.h"
 #include "media/videoprobe.h"
+#include "ml/torchutil.h"
 
 #include <torch/script.h>
 
@@ -11,6 +12,7 @@
 #include <QFile>
 #include <QFileInfo>
 #include <QJsonArray>
+#include <QLockFile>
 #include <QJsonDocument>
 
 #include <condition_variable>
@@ -162,7 +164,7 @@ struct FeatureExtractor::Impl {
     {
         torch::Tensor y;
         try {
-            const torch::jit::IValue out = module.forward({input});
+            const torch::jit::IValue out = module.forward({input.to(ml::device())});
             if (!out.isTensor())
                 return makeError(QStringLiteral("%1: the backbone returns a %2, expected a tensor")
                                      .arg(info.path, QString::fromStdString(out.tagKind())));
@@ -180,7 +182,7 @@ struct FeatureExtractor::Impl {
                                  .arg(info.jsonPath.isEmpty() ? QStringLiteral("X3D-M's s5 width; no %1 beside it")
                                                                     .arg(QFileInfo(info.path).completeBaseName() + QStringLiteral(".json"))
                                                               : QStringLiteral("output_dim in %1").arg(info.jsonPath)));
-        return y.to(torch::kFloat).contiguous();
+        return y.to(torch::kCPU).to(torch::kFloat).contiguous();
     }
 };
 
@@ -221,6 +223,16 @@ QJsonObject FeatureExtractor::describe(int frames) const
             {QStringLiteral("frames"), frames}};
 }
 
+std::vector<StreamRef> shardStreams(const Dataset &dataset, std::vector<StreamRef> refs, int index, int count)
+{
+    std::stable_sort(refs.begin(), refs.end(), [&](const StreamRef &a, const StreamRef &b) { return dataset.stream(a).name < dataset.stream(b).name; });
+    std::vector<StreamRef> mine;
+    for (std::size_t k = 0; k < refs.size(); ++k)
+        if (count > 0 && int(k % std::size_t(count)) == index)
+            mine.push_back(refs[k]);
+    return mine;
+}
+
 QString featureInfoPath(const QString &npyPath)
 {
     const QFileInfo fi(npyPath);
@@ -255,7 +267,7 @@ Expected<FeatureExtractor> FeatureExtractor::open(const QString &backbonePath, c
     d.options.shortSide = d.preprocess.shortSide;
     keepLargeAllocations();
     try {
-        d.module = torch::jit::load(backbonePath.toStdString(), torch::kCPU);
+        d.module = torch::jit::load(backbonePath.toStdString(), ml::device());
         d.module.eval();
     } catch (const std::exception &e) {
         return makeError(QStringLiteral("%1: not a TorchScript module (export it with tools/export_x3d.py): %2").arg(backbonePath, firstLine(e.what())));
@@ -532,6 +544,11 @@ Expected<DatasetExtractResult> extractDatasetFeatures(Dataset &dataset, const Fe
     if (!options.split.isEmpty() && refs.empty())
         return makeError(QStringLiteral("%1: no stream is in the split \"%2\" (splits: %3)")
                              .arg(dataset.root, options.split, dataset.splitNames().join(QStringLiteral(", "))));
+    const bool sharded = options.shardCount > 1;
+    if (options.shardCount < 1 || options.shardIndex < 0 || options.shardIndex >= options.shardCount)
+        return makeError(QStringLiteral("shard %1/%2: expected 0 <= i < n").arg(options.shardIndex).arg(options.shardCount));
+    if (sharded)
+        refs = shardStreams(dataset, refs, options.shardIndex, options.shardCount);
     DatasetExtractResult result;
     struct Job {
         StreamRef ref;
@@ -607,9 +624,29 @@ Expected<DatasetExtractResult> extractDatasetFeatures(Dataset &dataset, const Fe
                          {QStringLiteral("stride"), info.value(QStringLiteral("stride"))},
                          {QStringLiteral("every"), info.value(QStringLiteral("every"))},
                          {QStringLiteral("backbone"), info.value(QStringLiteral("backbone"))}};
-        if (dataset.source == Dataset::Source::Manifest)
+        if (dataset.source == Dataset::Source::Manifest && !sharded) {
             if (auto ok = writeManifest(dataset); !ok)
                 return Error{ok.error()};
+        } else if (dataset.source == Dataset::Source::Manifest) {
+            // Other shards write the same dataset.json at the same time: under a lock, read what
+            // they wrote and change only this stream.
+            QLockFile lock(QDir(dataset.root).filePath(kManifestFileName) + QStringLiteral(".lock"));
+            lock.setStaleLockTime(60000);
+            if (!lock.tryLock(120000))
+                return makeError(QStringLiteral("%1: cannot lock it to record the features of %2 (another shard holds %1.lock)")
+                                     .arg(QDir(dataset.root).filePath(kManifestFileName), s.name));
+            auto fresh = Dataset::open(dataset.root);
+            if (!fresh)
+                return Error{fresh.error()};
+            const StreamRef here = fresh->find(s.name);
+            if (here.demo < 0)
+                return makeError(QStringLiteral("%1: the stream %2 is no longer in it").arg(QDir(dataset.root).filePath(kManifestFileName), s.name));
+            StreamInfo &f = fresh->demonstrations[std::size_t(here.demo)].streams[std::size_t(here.stream)];
+            f.features = s.features;
+            f.featureClip = s.featureClip;
+            if (auto ok = writeManifest(*fresh); !ok)
+                return Error{ok.error()};
+        }
         result.written.append(s.name);
         result.stats.frames += stats.frames;
         result.stats.clips += stats.clips;

@@ -110,7 +110,16 @@ private:
 struct DatasetExtractOptions {
     QString split;          // empty: every stream
     bool overwrite = false; // recompute features that exist
+    // Shard i of n (xtas extract --shard i/n, one task of an extraction array): the streams sorted by
+    // name, every n-th from the i-th. With n > 1 dataset.json is updated under a lock, re-read, so
+    // shards running at once keep each other's entries.
+    int shardIndex = 0;
+    int shardCount = 1;
 };
+
+// The streams of shard `index` of `count` among `refs`: sorted by name, positions index, index + n, ...
+// Every stream is in exactly one shard, whatever the order of `refs`.
+std::vector<StreamRef> shardStreams(const Dataset &dataset, std::vector<StreamRef> refs, int index, int count);
 
 struct DatasetExtractProgress {
     QString stream;

@@ -21,9 +21,9 @@ StreamingConv streamingConv(const torch::Tensor &weight, const torch::Tensor &bi
     c.in = int(weight.size(1));
     c.kernel = int(weight.size(2));
     c.dilation = dilation;
-    const torch::Tensor w = weight.detach().to(torch::kFloat32).permute({2, 1, 0}).contiguous();
+    const torch::Tensor w = weight.detach().to(torch::kCPU).to(torch::kFloat32).permute({2, 1, 0}).contiguous();
     c.weight.assign(w.data_ptr<float>(), w.data_ptr<float>() + w.numel());
-    const torch::Tensor b = bias.detach().to(torch::kFloat32).contiguous();
+    const torch::Tensor b = bias.detach().to(torch::kCPU).to(torch::kFloat32).contiguous();
     c.bias.assign(b.data_ptr<float>(), b.data_ptr<float>() + b.numel());
     return c;
 }
@@ -95,6 +95,7 @@ Expected<Segmenter> Segmenter::load(const QString &bundleFolder)
     s.m_impl->net = ml::SegmentationNet(bundle->config);
     if (auto ok = ml::loadWeights(*s.m_impl->net, bundle->modelPath(), bundle->sha256(QStringLiteral("model.pt"))); !ok)
         return Error{ok.error()};
+    s.m_impl->net->to(ml::device());
     s.m_impl->net->eval();
     if (bundle->config.causal) {
         auto weights = streamingWeights(*s.m_impl->net, *bundle);
@@ -132,8 +133,8 @@ Expected<FloatMatrix> Segmenter::logits(const FloatMatrix &features, const QStri
         return out;
     }
     torch::InferenceMode guard;
-    const torch::Tensor x = ml::toTensor(features);
-    const torch::Tensor mask = torch::ones({1, 1, x.size(2)});
+    const torch::Tensor x = ml::toTensor(features).to(ml::device());
+    const torch::Tensor mask = torch::ones({1, 1, x.size(2)}, x.options());
     return ml::toMatrix(m_impl->net->forward(x, mask).back());
 }
 
@@ -158,7 +159,7 @@ Expected<std::vector<FloatMatrix>> Segmenter::batchLogits(const std::vector<Floa
         x[b].slice(1, 0, t).copy_(ml::toTensor(features[std::size_t(b)]).squeeze(0));
         mask[b].slice(1, 0, t).fill_(1.0f);
     }
-    const torch::Tensor logits = m_impl->net->forward(x, mask).back();
+    const torch::Tensor logits = m_impl->net->forward(x.to(ml::device()), mask.to(ml::device())).back();
     std::vector<FloatMatrix> out;
     for (std::int64_t b = 0; b < B; ++b)
         out.push_back(ml::toMatrix(logits[b].slice(1, 0, features[std::size_t(b)].cols())));

@@ -14,7 +14,7 @@ torch::Tensor toTensor(const FloatMatrix &m)
 
 FloatMatrix toMatrix(const torch::Tensor &t)
 {
-    const torch::Tensor c = (t.dim() == 3 ? t.squeeze(0) : t).contiguous().to(torch::kFloat);
+    const torch::Tensor c = (t.dim() == 3 ? t.squeeze(0) : t).to(torch::kCPU).contiguous().to(torch::kFloat);
     FloatMatrix out(int(c.size(0)), int(c.size(1)));
     std::memcpy(out.mutableData(), c.data_ptr<float>(), sizeof(float) * std::size_t(c.numel()));
     return out;
@@ -57,7 +57,7 @@ Expected<void> loadArchive(const std::function<void(torch::serialize::InputArchi
     }
     try {
         torch::serialize::InputArchive archive;
-        archive.load_from(bytes->constData(), std::size_t(bytes->size()));
+        archive.load_from(bytes->constData(), std::size_t(bytes->size()), device()); // onto the compute device, wherever it was saved
         use(archive);
     } catch (const std::exception &e) {
         return makeError(QStringLiteral("%1: cannot read the %2 (corrupt file, or another architecture): %3")

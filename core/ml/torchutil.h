@@ -13,9 +13,12 @@
 
 namespace xtas::ml {
 
-// (1, D, T) float tensor copy of a (D, T) matrix.
+// The compute device (ml/device.h: setComputeDevice); CPU unless --device cuda chose CUDA.
+torch::Device device();
+
+// (1, D, T) float tensor copy of a (D, T) matrix, on the CPU.
 torch::Tensor toTensor(const FloatMatrix &m);
-// A (C, T) matrix copy of a (C, T) or (1, C, T) tensor.
+// A (C, T) matrix copy of a (C, T) or (1, C, T) tensor on any device (copied to the CPU).
 FloatMatrix toMatrix(const torch::Tensor &t);
 
 // Writes a module's (or an optimizer's) state atomically (never a torn file) and returns the

@@ -71,6 +71,10 @@ Batch makeBatch(const TrainingSet &set, const std::vector<int> &indices)
         b.targets[k].slice(0, 0, t).copy_(torch::tensor(y64, torch::kLong));
         b.mask[k].slice(1, 0, t).fill_(1.0f);
     }
+    // Assembled on the CPU (the same bytes whatever the device), then moved in one copy each.
+    const torch::Device device = ml::device();
+    if (device != torch::Device(torch::kCPU))
+        b = Batch{b.features.to(device), b.targets.to(device), b.mask.to(device)};
     return b;
 }
 
@@ -85,7 +89,7 @@ QJsonObject evaluate(ml::SegmentationNet &net, const TrainingSet &set, const Voc
         const Batch b = makeBatch(set, {i});
         const std::vector<torch::Tensor> out = net->forward(b.features, b.mask);
         loss += ml::segmentationLoss(out, b.targets, b.mask, weights, lossOptions).item<double>();
-        const torch::Tensor pred = out.back().argmax(1).squeeze(0).contiguous();
+        const torch::Tensor pred = out.back().argmax(1).squeeze(0).to(torch::kCPU).contiguous();
         FrameLabels labels(pred.data_ptr<std::int64_t>(), pred.data_ptr<std::int64_t>() + pred.numel());
         (void)metrics.add(labels, set.labels[std::size_t(i)]);
     }
@@ -180,6 +184,7 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
         if (auto ok = ml::loadWeights(*net, source->modelPath(), source->sha256(QStringLiteral("model.pt"))); !ok)
             return Error{ok.error()};
     bundle.parameters = ml::trainableParameters(*net);
+    net->to(ml::device()); // before the optimizer holds the parameters
     torch::optim::AdamW optimizer(net->parameters(),
                                   torch::optim::AdamWOptions(options.recipe.learningRate).weight_decay(options.recipe.weightDecay));
 
@@ -207,7 +212,7 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
                              .arg(bundle.folder));
     }
 
-    const torch::Tensor weights = classWeights(train, bundle.config.classes);
+    const torch::Tensor weights = classWeights(train, bundle.config.classes).to(ml::device());
     const ml::LossOptions lossOptions{options.recipe.labelSmoothing, options.recipe.smoothingWeight, options.recipe.tau};
     const int videos = int(train.names.size());
     const int batchSize = std::max(1, options.recipe.batchSize);
