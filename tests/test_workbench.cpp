@@ -108,7 +108,9 @@ private Q_SLOTS:
             for (int x = 0; x < shot.width(); x += 7)
                 colours.insert(shot.pixel(x, y));
         QVERIFY2(colours.size() > 50, qPrintable(QString::number(colours.size())));
-        QVERIFY(w->inspector()->summaryText().contains(QStringLiteral("Frame 300")));
+        // The inspector counts the selected view's own frames, the demonstration's beside them.
+        QVERIFY2(w->inspector()->summaryText().contains(QStringLiteral("Frame 297 of robot_001_right")), qPrintable(w->inspector()->summaryText()));
+        QVERIFY(w->inspector()->summaryText().contains(QStringLiteral("demonstration frame 300")));
     }
 
     void keyboardNavigation()
