@@ -62,6 +62,8 @@ private Q_SLOTS:
         QTest::newRow("no name") << QByteArray("0 a\n1\n") << QStringLiteral("m.txt:2: expected \"<id> <name>\"");
         QTest::newRow("empty line") << QByteArray("0 a\n\n1 b\n") << QStringLiteral("m.txt:2: empty line");
         QTest::newRow("empty file") << QByteArray("") << QStringLiteral("m.txt: the mapping holds no classes");
+        // Bad UTF-8 is the mapping's fault, not the label files' that cannot name the class.
+        QTest::newRow("bad utf-8") << QByteArray("0 idle\n1 pick\xff\xfewheel\n") << QStringLiteral("m.txt:2: not valid UTF-8 text");
     }
     void mappingErrorsNameFileAndLine()
     {

@@ -4,6 +4,7 @@
 #include "common/textio.h"
 
 #include <QSet>
+#include <QStringDecoder>
 
 #include <cmath>
 
@@ -65,8 +66,13 @@ Expected<Vocabulary> Vocabulary::parseMapping(const QByteArray &text, const QStr
     QSet<QString> seen;
     const TextLines lines = splitLines(text);
     for (int i = 0; i < int(lines.lines.size()); ++i) {
-        const QString line = QString::fromUtf8(lines.lines[i]).trimmed();
         const int lineNo = i + 1;
+        // Decoded strictly: a replaced byte would make a class no label file can name, and the
+        // label files would be blamed for it.
+        QStringDecoder utf8(QStringDecoder::Utf8, QStringDecoder::Flag::Stateless);
+        const QString line = QString(utf8.decode(lines.lines[i])).trimmed();
+        if (utf8.hasError())
+            return makeError(QStringLiteral("%1:%2: not valid UTF-8 text (the mapping must be UTF-8)").arg(fileName).arg(lineNo));
         if (line.isEmpty()) {
             if (i + 1 == int(lines.lines.size()))
                 break;
