@@ -13,6 +13,7 @@ option(XTAS_BUILD_TESTS "Build the test suite" ON)
 option(XTAS_BUILD_BENCH "Build the benchmarks" ON)
 option(XTAS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(XTAS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(XTAS_FUZZ "Build the libFuzzer targets in fuzz/ (clang; preset fuzz)" OFF)
 
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Network Test LinguistTools)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
@@ -34,6 +35,16 @@ if(XTAS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The fuzz build (preset "fuzz", clang): everything it compiles gets libFuzzer's coverage
+# instrumentation and ASan + UBSan; only fuzz/'s targets and what they link are built.
+if(XTAS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "XTAS_FUZZ needs clang (libFuzzer): cmake --preset fuzz")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Where the programs find the bundled sample when run from the build tree.
 set(XTAS_SAMPLE_DIR "${CMAKE_SOURCE_DIR}/samples/toycar")
 
@@ -47,6 +58,9 @@ if(XTAS_BUILD_TESTS)
 endif()
 if(XTAS_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(XTAS_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # Installation and the Debian package (README "Install"): `cmake --install build/release --prefix DIR`

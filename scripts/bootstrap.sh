@@ -21,6 +21,7 @@ packages=(
   python3 python3-numpy python3-yaml fonts-dejavu-core fonts-wqy-microhei
   slurmctld slurmd slurm-client munge
   libxml2-utils
+  clang libclang-rt-14-dev
 )
 
 install_missing() {
@@ -66,7 +67,10 @@ case "$mode" in
     install_missing
     build
     ctest --preset release "${@:2}"
-    [ $# -gt 1 ] || sanitized_core_tests # a selection (-R ...) runs only that selection
+    if [ $# -le 1 ]; then # a selection (-R ...) runs only that selection
+      sanitized_core_tests
+      scripts/fuzz.sh 10 # every fuzz target, 10 s each, from its seed corpus
+    fi
     ;;
   build)
     install_missing
