@@ -5,6 +5,7 @@
 #include "common/atomicfile.h"
 #include "data/finitecheck.h"
 #include "data/npy.h"
+#include "scriptedserver.h"
 #include "testutil.h"
 
 #include <QDir>
@@ -490,6 +491,36 @@ private Q_SLOTS:
                                QStringLiteral("--accept"), QStringLiteral("none"), QStringLiteral("--out"), path(QStringLiteral("vlm-out"))});
         QCOMPARE(r.code, 1);
         QVERIFY2(r.err.contains(QStringLiteral("no question was answered")) && r.err.contains(QStringLiteral("connection failed")), qPrintable(r.err));
+    }
+
+    void vlmStopsOnSigtermDuringAHangingRequest()
+    {
+        // The server takes the question and never answers; SIGTERM must end the command (130)
+        // without waiting for the request's timeout (it was still running 90 s later).
+        const QString sample = QStringLiteral(XTAS_SOURCE_DIR "/samples/toycar");
+        const QString pred = path(QStringLiteral("vlm-term-pred"));
+        const Run p = runXtas({QStringLiteral("predict"), QStringLiteral("--model"), sample + QStringLiteral("/models/toycar-small"), QStringLiteral("--data"),
+                               sample, QStringLiteral("--split"), QStringLiteral("robot_test"), QStringLiteral("--out"), pred});
+        QVERIFY2(p.code == 0, qPrintable(p.err));
+        xtas::test::ScriptedServer server;
+        xtas::test::Reply never;
+        never.hang = true;
+        server.script.push_back(never);
+        QProcess vlm;
+        vlm.start(QStringLiteral(XTAS_BIN), {QStringLiteral("vlm"), QStringLiteral("--data"), sample, QStringLiteral("--pred"), pred, QStringLiteral("--split"),
+                                             QStringLiteral("robot_test"), QStringLiteral("--endpoint"), server.endpoint(), QStringLiteral("--vlm-model"),
+                                             QStringLiteral("any"), QStringLiteral("--timeout"), QStringLiteral("600"), QStringLiteral("--out"),
+                                             path(QStringLiteral("vlm-term-out"))});
+        QVERIFY(vlm.waitForStarted());
+        // Until the first question has arrived (the event loop serves the server meanwhile).
+        while (server.requests.empty() && vlm.state() == QProcess::Running)
+            QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents, 100);
+        QVERIFY2(!server.requests.empty(), vlm.readAllStandardError().constData());
+        vlm.terminate();
+        QVERIFY(vlm.waitForFinished(60000)); // a bound against hanging, not a speed test
+        QCOMPARE(vlm.exitStatus(), QProcess::NormalExit);
+        QCOMPARE(vlm.exitCode(), 130);
+        QVERIFY(!QFileInfo::exists(path(QStringLiteral("vlm-term-out/suggestions.json.partial"))));
     }
 };
 
