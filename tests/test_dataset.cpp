@@ -238,6 +238,27 @@ private Q_SLOTS:
         QVERIFY2(leak.error().contains(QStringLiteral("demonstration r1")), qPrintable(leak.error()));
     }
 
+    void msTcnFolderVideoLinkedOutsideIsRefused()
+    {
+        // The decoder would follow a link anywhere: a video of a bare MS-TCN folder that links out
+        // of it is refused when the folder opens, unless the user allows such links.
+        QTemporaryDir dir, elsewhere;
+        test::writeFile(dir.filePath(QStringLiteral("mapping.txt")), "0 a\n");
+        test::writeFile(dir.filePath(QStringLiteral("groundTruth/s1.txt")), "a\na\n");
+        test::writeFile(elsewhere.filePath(QStringLiteral("private.mp4")), "not really a video");
+        QDir().mkpath(dir.filePath(QStringLiteral("videos")));
+        QVERIFY(QFile::link(elsewhere.filePath(QStringLiteral("private.mp4")), dir.filePath(QStringLiteral("videos/s1.mp4"))));
+        auto refused = Dataset::open(dir.path());
+        QVERIFY(!refused.ok());
+        QVERIFY2(refused.error().contains(QStringLiteral("videos/s1.mp4")) && refused.error().contains(QStringLiteral("outside the dataset folder")),
+                 qPrintable(refused.error()));
+        qputenv("XTAS_ALLOW_EXTERNAL_LINKS", "1");
+        auto allowed = Dataset::open(dir.path());
+        qunsetenv("XTAS_ALLOW_EXTERNAL_LINKS");
+        QVERIFY2(allowed.ok(), qPrintable(allowed.error()));
+        QCOMPARE(allowed->stream(allowed->find(QStringLiteral("s1"))).video, QStringLiteral("videos/s1.mp4"));
+    }
+
     void notADataset()
     {
         QTemporaryDir dir;

@@ -454,6 +454,12 @@ Expected<Dataset> readMsTcnFolder(const QString &folder)
     collect(QStringLiteral("features"), {QStringLiteral("*.npy")}, &StreamInfo::features);
     collect(QStringLiteral("videos"), {QStringLiteral("*.mp4"), QStringLiteral("*.avi"), QStringLiteral("*.mkv"),
                                        QStringLiteral("*.mov"), QStringLiteral("*.webm")}, &StreamInfo::video);
+    // Label and feature files are checked where they are read; a video is opened by the decoder,
+    // so a link out of the folder is refused here (as a manifest's paths are).
+    for (const auto &[name, s] : streams)
+        if (!s.video.isEmpty())
+            if (const QString why = whyOutsideFolder(ds.root, s.video); !why.isEmpty())
+                return makeError(QStringLiteral("%1: %2").arg(ds.root, why));
     // Videos alone do not make a stream: only label or feature files do.
     for (auto it = streams.begin(); it != streams.end();)
         it = (it->second.labels.isEmpty() && it->second.features.isEmpty()) ? streams.erase(it) : std::next(it);
