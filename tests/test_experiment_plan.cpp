@@ -1,9 +1,11 @@
 // Experiments as plans of runs (docs/cluster.md) without a cluster: the Slurm scripts that
 // --slurm --no-submit writes (arrays, dependency wiring, --run-index, threads), --run-index runs
-// and --collect (a missing run is named, exit 1; the collected table equals a local run's),
+// and --collect (a missing run is named, exit 1; the collected table equals a local run's), for
+// the transfer and the intention experiment (its plan's waves and dependencies too),
 // xtas extract --shard i/n (every stream in exactly one shard, deterministic; usage errors), and
 // --device (cpu works; cuda is refused on a LibTorch without CUDA).
 #include "data/dataset.h"
+#include "experiments/intentionexperiment.h"
 #include "ml/device.h"
 #include "ml/featureextractor.h"
 #include "testutil.h"
@@ -30,6 +32,12 @@ private:
     {
         return {QStringLiteral("experiment"), QStringLiteral("transfer"), QStringLiteral("--data"), m_data, QStringLiteral("--seeds"),
                 QStringLiteral("1,2"), QStringLiteral("--epochs"), QStringLiteral("1"), QStringLiteral("--threads"), QStringLiteral("1")};
+    }
+    QStringList intentionArgs() const
+    {
+        QStringList a = transferArgs();
+        a[1] = QStringLiteral("intention");
+        return a;
     }
 
 private Q_SLOTS:
@@ -119,6 +127,154 @@ private Q_SLOTS:
         r = runXtas(other << QStringLiteral("--collect") << byIndex);
         QCOMPARE(r.code, 1);
         QVERIFY2(r.err.contains(QLatin1String("6 of 6 runs")) && r.err.contains(QLatin1String("epochs 1, not 2")), qPrintable(r.err));
+    }
+
+    void intentionPlanWaves()
+    {
+        xtas::IntentionOptions o;
+        o.dataset = m_data;
+        o.seeds = {1, 2};
+        o.epochs = 1;
+        o.outDir = path(QStringLiteral("intention-plan"));
+        const auto names = [](const xtas::ExperimentPlan &plan) {
+            QStringList n;
+            for (const xtas::PlannedRun &r : plan.runs)
+                n << r.name;
+            return n.join(QLatin1Char(' '));
+        };
+        // Pretraining (hand, offline and causal) in wave 1, fine-tuning in wave 2 after its seed's pretraining.
+        xtas::ExperimentPlan plan = xtas::intentionPlan(o);
+        QCOMPARE(plan.experiment, QStringLiteral("intention"));
+        QCOMPARE(plan.check(), QString());
+        QCOMPARE(names(plan), QStringLiteral("hand_only_s1 causal_hand_s1 hand_only_s2 causal_hand_s2 "
+                                             "human_to_robot_s1 causal_h2r_s1 human_to_robot_s2 causal_h2r_s2"));
+        QCOMPARE(plan.waves(), (std::vector<int>{0, 0, 0, 0, 1, 1, 1, 1}));
+        const std::vector<std::vector<int>> after{{}, {}, {}, {}, {0}, {1}, {2}, {3}};
+        for (std::size_t i = 0; i < plan.runs.size(); ++i)
+            QCOMPARE(plan.runs[i].after, after[i]);
+        QCOMPARE(plan.runs[5].what, QStringLiteral("causal Human-to-Robot, seed 1"));
+        // With --transfer the offline models come from there: only the causal runs.
+        o.transferDir = path(QStringLiteral("some-transfer"));
+        plan = xtas::intentionPlan(o);
+        QCOMPARE(plan.check(), QString());
+        QCOMPARE(names(plan), QStringLiteral("causal_hand_s1 causal_hand_s2 causal_h2r_s1 causal_h2r_s2"));
+        QCOMPARE(plan.waves(), (std::vector<int>{0, 0, 1, 1}));
+        QCOMPARE(plan.runs[2].after, std::vector<int>{0});
+        QCOMPARE(plan.runs[3].after, std::vector<int>{1});
+    }
+
+    void intentionSbatchScripts()
+    {
+        const QString dir = path(QStringLiteral("intention-scripts"));
+        Run r = runXtas(intentionArgs() << QStringLiteral("--slurm") << dir << QStringLiteral("--no-submit")
+                                        << QStringLiteral("--sbatch-option") << QStringLiteral("--time=00:10:00"));
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QVERIFY2(r.out.contains(QLatin1String("not submitted")), qPrintable(r.out));
+        QVERIFY2(r.out.contains(QStringLiteral("sbatch --parsable --dependency=afterok:<job id of wave 1> --kill-on-invalid-dep=yes %1/submit_2.sbatch").arg(dir)),
+                 qPrintable(r.out));
+        QVERIFY2(r.out.contains(QStringLiteral("xtas experiment intention --data %1 --seeds 1,2 --epochs 1 --threads 1 --device cpu --collect %2").arg(m_data, dir)),
+                 qPrintable(r.out));
+        const QString first = QString::fromUtf8(xtas::test::readFile(QDir(dir).filePath(QStringLiteral("submit.sbatch"))));
+        const QString second = QString::fromUtf8(xtas::test::readFile(QDir(dir).filePath(QStringLiteral("submit_2.sbatch"))));
+        QVERIFY2(first.contains(QLatin1String("#SBATCH --array=0-3\n")), qPrintable(first));
+        QVERIFY2(second.contains(QLatin1String("#SBATCH --array=4-7\n")), qPrintable(second));
+        const QString exec = QStringLiteral("exec %1 experiment intention --data %2 --seeds 1,2 --epochs 1 --threads 1 --device cpu --out %3 "
+                                            "--run-index \"$SLURM_ARRAY_TASK_ID\"\n")
+                                 .arg(QFileInfo(QStringLiteral(XTAS_BIN)).absoluteFilePath(), m_data, dir);
+        for (const QString &s : {first, second}) {
+            QVERIFY2(s.contains(QLatin1String("#SBATCH --cpus-per-task=1\n")) && s.contains(QLatin1String("export OMP_NUM_THREADS=1\n")), qPrintable(s));
+            QVERIFY2(s.contains(QStringLiteral("#SBATCH --output=%1/logs/%A_%a.out\n").arg(dir)), qPrintable(s));
+            QVERIFY2(s.contains(QLatin1String("#SBATCH --time=00:10:00\n")), qPrintable(s));
+            QVERIFY2(s.contains(exec), qPrintable(s + QLatin1String("\nexpected: ") + exec));
+        }
+        QVERIFY2(first.contains(QLatin1String("0=hand_only_s1 1=causal_hand_s1 2=hand_only_s2 3=causal_hand_s2")), qPrintable(first));
+        QVERIFY2(second.contains(QLatin1String("4=human_to_robot_s1 5=causal_h2r_s1 6=human_to_robot_s2 7=causal_h2r_s2")), qPrintable(second));
+        QVERIFY(!QFileInfo::exists(QDir(dir).filePath(QStringLiteral("submit_3.sbatch"))));
+        const QString wrapper = QString::fromUtf8(xtas::test::readFile(QDir(dir).filePath(QStringLiteral("submit.sh"))));
+        QVERIFY2(wrapper.contains(QStringLiteral("j2=$(sbatch --parsable --dependency=afterok:$j1 --kill-on-invalid-dep=yes %1/submit_2.sbatch)").arg(dir)),
+                 qPrintable(wrapper));
+        const QJsonObject plan = QJsonDocument::fromJson(xtas::test::readFile(QDir(dir).filePath(QStringLiteral("plan.json")))).object();
+        QCOMPARE(plan.value(QStringLiteral("experiment")).toString(), QStringLiteral("intention"));
+        const QJsonArray runs = plan.value(QStringLiteral("runs")).toArray();
+        QCOMPARE(runs.size(), 8);
+        QCOMPARE(runs[5].toObject().value(QStringLiteral("after")).toArray(), QJsonArray{1});
+        QCOMPARE(runs[5].toObject().value(QStringLiteral("wave")).toInt(), 2);
+
+        // --transfer goes into every task's command; only the causal runs are planned.
+        const QString withTransfer = path(QStringLiteral("intention-scripts-transfer"));
+        r = runXtas(intentionArgs() << QStringLiteral("--transfer") << path(QStringLiteral("some-transfer")) << QStringLiteral("--slurm") << withTransfer
+                                    << QStringLiteral("--no-submit"));
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        const QString t1 = QString::fromUtf8(xtas::test::readFile(QDir(withTransfer).filePath(QStringLiteral("submit.sbatch"))));
+        const QString t2 = QString::fromUtf8(xtas::test::readFile(QDir(withTransfer).filePath(QStringLiteral("submit_2.sbatch"))));
+        QVERIFY2(t1.contains(QLatin1String("#SBATCH --array=0-1\n")) && t2.contains(QLatin1String("#SBATCH --array=2-3\n")), qPrintable(t1 + t2));
+        QVERIFY2(t2.contains(QStringLiteral("--epochs 1 --transfer %1 --threads 1 --device cpu --out %2 --run-index").arg(path(QStringLiteral("some-transfer")), withTransfer)),
+                 qPrintable(t2));
+
+        // Usage errors: --slurm without --threads, --no-submit without --slurm, --run-index with --collect, a seed twice.
+        QCOMPARE(runXtas(intentionArgs().mid(0, 8) << QStringLiteral("--slurm") << dir).code, 2);
+        QCOMPARE(runXtas(intentionArgs() << QStringLiteral("--out") << dir << QStringLiteral("--no-submit")).code, 2);
+        QCOMPARE(runXtas(intentionArgs() << QStringLiteral("--collect") << dir << QStringLiteral("--run-index") << QStringLiteral("0")).code, 2);
+        QStringList twice = intentionArgs();
+        twice[5] = QStringLiteral("1,1");
+        r = runXtas(twice << QStringLiteral("--out") << dir);
+        QVERIFY2(r.code == 2 && r.err.contains(QLatin1String("--seeds: 1 is given twice")), qPrintable(r.err));
+    }
+
+    void intentionRunIndexThenCollect()
+    {
+        // A local run is every index in order, then collect; by index (any order within the
+        // waves, as a cluster may run them) then collect gives the same table.
+        const QString local = path(QStringLiteral("intention-local")), byIndex = path(QStringLiteral("intention-by-index"));
+        Run r = runXtas(intentionArgs() << QStringLiteral("--out") << local);
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QVERIFY2(r.out.contains(QLatin1String("## The price of going online")), qPrintable(r.out));
+        // Fine-tuning before its pretraining is refused, naming the run it needs; an index past the plan is usage.
+        r = runXtas(intentionArgs() << QStringLiteral("--out") << byIndex << QStringLiteral("--run-index") << QStringLiteral("5"));
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.err.contains(QLatin1String("needs the finished causal Hand-Only run of seed 1 (causal_hand_s1, run 1)")), qPrintable(r.err));
+        QCOMPARE(runXtas(intentionArgs() << QStringLiteral("--out") << byIndex << QStringLiteral("--run-index") << QStringLiteral("8")).code, 2);
+        for (int i : {3, 2, 1, 0, 7, 4, 6}) {
+            r = runXtas(intentionArgs() << QStringLiteral("--out") << byIndex << QStringLiteral("--run-index") << QString::number(i));
+            QVERIFY2(r.code == 0, qPrintable(r.err));
+        }
+        // Run 5 (causal_h2r_s1) is missing: named with its index, exit 1, no table.
+        r = runXtas(intentionArgs() << QStringLiteral("--collect") << byIndex);
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.err.contains(QLatin1String("1 of 8 runs")) && r.err.contains(QLatin1String("causal_h2r_s1 (run 5: no ")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QLatin1String("causal_h2r_s1.json; no bundle)")), qPrintable(r.err));
+        QVERIFY2(!r.err.contains(QLatin1String("causal_h2r_s2")), qPrintable(r.err));
+        QVERIFY(!QFileInfo::exists(QDir(byIndex).filePath(QStringLiteral("intention.json"))));
+        r = runXtas(intentionArgs() << QStringLiteral("--out") << byIndex << QStringLiteral("--run-index") << QStringLiteral("5"));
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        r = runXtas(intentionArgs() << QStringLiteral("--collect") << byIndex);
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        for (const QString &file : {QStringLiteral("intention.json"), QStringLiteral("intention.md"), QStringLiteral("intention.csv")}) {
+            const QByteArray a = xtas::test::readFile(QDir(local).filePath(file));
+            const QByteArray b = xtas::test::readFile(QDir(byIndex).filePath(file));
+            QVERIFY2(!a.isEmpty(), qPrintable(file));
+            QCOMPARE(QString::fromUtf8(a).replace(local, byIndex), QString::fromUtf8(b));
+        }
+        const QJsonObject table = QJsonDocument::fromJson(xtas::test::readFile(QDir(byIndex).filePath(QStringLiteral("intention.json")))).object();
+        QCOMPARE(table.value(QStringLiteral("seeds")).toArray().size(), 2);
+        QVERIFY(QFileInfo::exists(QDir(byIndex).filePath(QStringLiteral("TASK.json"))));
+
+        // A run file that does not describe its bundle's weights any more is named.
+        const QString runFile = QDir(byIndex).filePath(QStringLiteral("runs/hand_only_s2.json"));
+        const QByteArray saved = xtas::test::readFile(runFile);
+        QJsonObject edited = QJsonDocument::fromJson(saved).object();
+        edited.insert(QStringLiteral("model_sha256"), QStringLiteral("0000"));
+        xtas::test::writeFile(runFile, QJsonDocument(edited).toJson());
+        r = runXtas(intentionArgs() << QStringLiteral("--collect") << byIndex);
+        xtas::test::writeFile(runFile, saved);
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.err.contains(QLatin1String("hand_only_s2 (run 2: ")) && r.err.contains(QLatin1String("does not describe the weights")), qPrintable(r.err));
+        // Collecting with other options names every run.
+        QStringList other = intentionArgs();
+        other[7] = QStringLiteral("2"); // --epochs 2
+        r = runXtas(other << QStringLiteral("--collect") << byIndex);
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.err.contains(QLatin1String("8 of 8 runs")) && r.err.contains(QLatin1String("epochs 1, not 2")), qPrintable(r.err));
     }
 
     void shards()

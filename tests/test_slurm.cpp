@@ -1,10 +1,10 @@
-// The transfer experiment through a real one-node Slurm cluster (docs/cluster.md): Debian's
-// munged, slurmctld and slurmd started here as root without systemd, with a private munge key and
-// socket and a slurm.conf in a temporary folder (SLURM_CONF), free ports, no accounting, no
-// cgroups. A tiny experiment is submitted with `xtas experiment transfer --slurm DIR` (two job
-// arrays, the fine-tuning one after the first with --dependency=afterok), waited for by polling
-// squeue, collected with --collect DIR and compared with the same experiment run locally: the
-// tables are equal. The daemons this test started are stopped at the end, also after a failure.
+// The transfer and the intention experiment through a real one-node Slurm cluster
+// (docs/cluster.md): Debian's munged, slurmctld and slurmd started here as root without systemd,
+// with a private munge key and socket and a slurm.conf in a temporary folder (SLURM_CONF), free
+// ports, no accounting, no cgroups. A tiny experiment is submitted with `xtas experiment transfer
+// --slurm DIR` (or `intention`; two job arrays, the fine-tuning one after the first with
+// --dependency=afterok), waited for by polling squeue, collected with --collect DIR and compared
+// with the same experiment run locally: the tables are equal. The daemons this test started are stopped at the end, also after a failure.
 // Skips (with the reason) when not root, when a package is missing, or when a slurmctld it did
 // not start is running.
 #include "testutil.h"
@@ -131,10 +131,57 @@ private:
         return ok;
     }
 
-    QStringList transferArgs() const
+    QStringList experimentArgs(const QString &which) const
     {
-        return {QStringLiteral("experiment"), QStringLiteral("transfer"), QStringLiteral("--data"), m_data, QStringLiteral("--seeds"),
+        return {QStringLiteral("experiment"), which, QStringLiteral("--data"), m_data, QStringLiteral("--seeds"),
                 QStringLiteral("1,2"), QStringLiteral("--epochs"), QStringLiteral("1"), QStringLiteral("--threads"), QStringLiteral("1")};
+    }
+
+    // `which` run locally and through the cluster (its two arrays, `runs` tasks): the same table.
+    void throughSlurm(const QString &which, int runs, const QString &table)
+    {
+        const QString local = path(which + QStringLiteral("-local")), onCluster = path(which + QStringLiteral("-on-cluster"));
+        const QStringList args = experimentArgs(which);
+        Run r = runXtas(QStringList(args) << QStringLiteral("--out") << local);
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+
+        QElapsedTimer timer;
+        timer.start();
+        r = runXtas(QStringList(args) << QStringLiteral("--slurm") << onCluster);
+        QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+        const QRegularExpressionMatch ids = QRegularExpression(QStringLiteral("submitted jobs: (\\d+) (\\d+)")).match(r.out);
+        QVERIFY2(ids.hasMatch(), qPrintable(r.out));
+        // The fine-tuning array waits for the first one.
+        const Tool dep = tool(QStringLiteral("squeue"), {QStringLiteral("-h"), QStringLiteral("-j"), ids.captured(2), QStringLiteral("-o"), QStringLiteral("%E")});
+        QVERIFY2(dep.out.isEmpty() || dep.out.contains(QStringLiteral("afterok:%1").arg(ids.captured(1))), qPrintable(dep.out + dep.err));
+        // Wait for both arrays (bounded: 10 minutes). Not squeue -j: it fails once a job is purged.
+        const QStringList ours{ids.captured(1), ids.captured(2)};
+        int left = -1;
+        for (int i = 0; i < 1200; ++i) {
+            const Tool q = tool(QStringLiteral("squeue"), {QStringLiteral("-h"), QStringLiteral("-o"), QStringLiteral("%i %T %r")});
+            if (q.code == 0) {
+                left = 0;
+                for (const QString &line : q.out.split(QLatin1Char('\n'), Qt::SkipEmptyParts))
+                    left += int(ours.contains(line.section(QLatin1Char(' '), 0, 0).section(QLatin1Char('_'), 0, 0)));
+                if (left == 0)
+                    break;
+            }
+            QTest::qWait(500);
+        }
+        QVERIFY2(left == 0, qPrintable(QStringLiteral("jobs still queued:\n") + tool(QStringLiteral("squeue"), {}).out + daemonLogs()));
+        qInfo("%s: %d runs in 2 job arrays finished %.1f s after submission", qPrintable(which), runs, timer.elapsed() / 1000.0);
+
+        r = runXtas(QStringList(args) << QStringLiteral("--collect") << onCluster);
+        QString logs;
+        for (const QFileInfo &f : QDir(onCluster + QStringLiteral("/logs")).entryInfoList(QDir::Files))
+            logs += QStringLiteral("--- %1\n%2\n").arg(f.fileName(), QString::fromUtf8(xtas::test::readFile(f.filePath())).right(1500));
+        QVERIFY2(r.code == 0, qPrintable(r.err + logs));
+        QCOMPARE(QDir(onCluster + QStringLiteral("/logs")).entryList(QDir::Files).size(), runs);
+        const QString a = QString::fromUtf8(xtas::test::readFile(local + QLatin1Char('/') + table));
+        const QString b = QString::fromUtf8(xtas::test::readFile(onCluster + QLatin1Char('/') + table));
+        QVERIFY(!a.isEmpty());
+        // The same table; only the folder differs.
+        QCOMPARE(QString(a).replace(local, onCluster), b);
     }
 
 private Q_SLOTS:
@@ -234,47 +281,10 @@ private Q_SLOTS:
 
     void cleanupTestCase() { stopCluster(); }
 
-    void transferThroughSlurm()
-    {
-        const QString local = path(QStringLiteral("local")), onCluster = path(QStringLiteral("on-cluster"));
-        Run r = runXtas(transferArgs() << QStringLiteral("--out") << local);
-        QVERIFY2(r.code == 0, qPrintable(r.err));
+    void transferThroughSlurm() { throughSlurm(QStringLiteral("transfer"), 6, QStringLiteral("transfer.json")); }
 
-        QElapsedTimer timer;
-        timer.start();
-        r = runXtas(transferArgs() << QStringLiteral("--slurm") << onCluster);
-        QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
-        const QRegularExpressionMatch ids = QRegularExpression(QStringLiteral("submitted jobs: (\\d+) (\\d+)")).match(r.out);
-        QVERIFY2(ids.hasMatch(), qPrintable(r.out));
-        // The fine-tuning array waits for the first one.
-        const Tool dep = tool(QStringLiteral("squeue"), {QStringLiteral("-h"), QStringLiteral("-j"), ids.captured(2), QStringLiteral("-o"), QStringLiteral("%E")});
-        QVERIFY2(dep.out.isEmpty() || dep.out.contains(QStringLiteral("afterok:%1").arg(ids.captured(1))), qPrintable(dep.out + dep.err));
-        // Wait for both arrays (bounded: 10 minutes).
-        int left = -1;
-        for (int i = 0; i < 1200; ++i) {
-            const Tool q = tool(QStringLiteral("squeue"), {QStringLiteral("-h"), QStringLiteral("-o"), QStringLiteral("%i %T %r")});
-            if (q.code == 0) {
-                left = int(q.out.split(QLatin1Char('\n'), Qt::SkipEmptyParts).size());
-                if (left == 0)
-                    break;
-            }
-            QTest::qWait(500);
-        }
-        QVERIFY2(left == 0, qPrintable(QStringLiteral("jobs still queued:\n") + tool(QStringLiteral("squeue"), {}).out + daemonLogs()));
-        qInfo("6 runs in 2 job arrays finished %.1f s after submission", timer.elapsed() / 1000.0);
-
-        r = runXtas(transferArgs() << QStringLiteral("--collect") << onCluster);
-        QString logs;
-        for (const QFileInfo &f : QDir(onCluster + QStringLiteral("/logs")).entryInfoList(QDir::Files))
-            logs += QStringLiteral("--- %1\n%2\n").arg(f.fileName(), QString::fromUtf8(xtas::test::readFile(f.filePath())).right(1500));
-        QVERIFY2(r.code == 0, qPrintable(r.err + logs));
-        QCOMPARE(QDir(onCluster + QStringLiteral("/logs")).entryList(QDir::Files).size(), 6);
-        const QString a = QString::fromUtf8(xtas::test::readFile(local + QStringLiteral("/transfer.json")));
-        const QString b = QString::fromUtf8(xtas::test::readFile(onCluster + QStringLiteral("/transfer.json")));
-        QVERIFY(!a.isEmpty());
-        // The same table; only the folder differs.
-        QCOMPARE(QString(a).replace(local, onCluster), b);
-    }
+    // Hand pretraining (offline and causal) in the first array, fine-tuning and scoring in the second.
+    void intentionThroughSlurm() { throughSlurm(QStringLiteral("intention"), 8, QStringLiteral("intention.json")); }
 };
 
 QTEST_GUILESS_MAIN(TestSlurm)

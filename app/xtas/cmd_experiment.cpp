@@ -13,6 +13,8 @@
 
 #include <QCoreApplication>
 
+#include <algorithm>
+
 namespace xtas::cli {
 
 namespace {
@@ -25,9 +27,13 @@ std::optional<int> parseSeeds(const QCommandLineParser &parser, const QString &c
     seeds->clear();
     for (const QString &s : parser.value(QStringLiteral("seeds")).split(QLatin1Char(','), Qt::SkipEmptyParts)) {
         bool ok = false;
-        seeds->push_back(s.trimmed().toULongLong(&ok));
+        const std::uint64_t seed = s.trimmed().toULongLong(&ok);
         if (!ok)
             return usageError(parser, command, QStringLiteral("--seeds: \"%1\" is not a seed").arg(s));
+        // A seed's runs are named by it: twice would be one folder for two runs.
+        if (std::find(seeds->begin(), seeds->end(), seed) != seeds->end())
+            return usageError(parser, command, QStringLiteral("--seeds: %1 is given twice").arg(seed));
+        seeds->push_back(seed);
     }
     if (seeds->empty())
         return usageError(parser, command, QStringLiteral("--seeds: no seed given"));
@@ -298,7 +304,10 @@ int runIntention(const QStringList &args)
         "model of robot_train: next action at 1 s (top-1, top-5 recall, baselines, conformal sets at 50-95%),\n"
         "long-term MoC, early intention and adaptive conformal inference; mean +- std over seeds. Writes\n"
         "DIR/intention.{md,csv,json} and two plots. --transfer DIR reuses the offline bundles of `xtas experiment\n"
-        "transfer` (same epochs); finished runs in DIR are reused."));
+        "transfer` (same epochs); finished runs in DIR are reused.\n"
+        "The runs (DIR/plan.json): Hand-Only (without --transfer) and causal Hand-Only of every seed, then\n"
+        "Human-to-Robot (without --transfer) and causal Human-to-Robot of every seed, each scoring what it trained;\n"
+        "each writes DIR/bundles/<run> and DIR/runs/<run>.json. --slurm DIR runs them as Slurm job arrays (docs/cluster.md)."));
     parser.addHelpOption();
     parser.addOption({QStringLiteral("data"), QStringLiteral("Dataset folder."), QStringLiteral("DS")});
     parser.addOption({QStringLiteral("seeds"), QStringLiteral("Comma-separated seeds (42,123,456)."), QStringLiteral("LIST")});
@@ -306,32 +315,74 @@ int runIntention(const QStringList &args)
     parser.addOption({QStringLiteral("transfer"), QStringLiteral("Output folder of xtas experiment transfer (offline bundles)."), QStringLiteral("DIR")});
     parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("out"), QStringLiteral("Output folder."), QStringLiteral("DIR")});
-    parser.addOption(deviceOption());
+    addClusterOptions(parser);
     const QString cmd = QStringLiteral("experiment intention");
     if (auto code = parseArguments(parser, args, cmd))
         return *code;
-    if (auto code = requireOptions(parser, cmd, {QStringLiteral("data"), QStringLiteral("out")}))
-        return *code;
-    if (auto code = applyDevice(parser, cmd))
-        return *code;
+    if (!parser.isSet(QStringLiteral("data")))
+        return usageError(parser, cmd, QStringLiteral("--data DS and --out DIR are required"));
     IntentionOptions o;
-    o.dataset = parser.value(QStringLiteral("data"));
-    o.outDir = parser.value(QStringLiteral("out"));
-    o.transferDir = parser.value(QStringLiteral("transfer"));
+    o.dataset = QFileInfo(parser.value(QStringLiteral("data"))).absoluteFilePath();
+    if (parser.isSet(QStringLiteral("transfer")))
+        o.transferDir = QFileInfo(parser.value(QStringLiteral("transfer"))).absoluteFilePath();
     if (auto code = parseSeeds(parser, cmd, &o.seeds))
         return *code;
     int threads = 0;
     if (!intOption(parser, QStringLiteral("epochs"), 1, 100000, &o.epochs) || !intOption(parser, QStringLiteral("threads"), 1, 1024, &threads))
         return 2;
-    o.commandLine = QStringLiteral("xtas ") + QCoreApplication::arguments().mid(1).join(QLatin1Char(' '));
-    setTorchThreads(threads);
+    ClusterMode mode;
+    if (auto code = parseClusterMode(parser, cmd, threads, &mode))
+        return *code;
+    o.outDir = mode.outDir;
+    if (auto code = applyDevice(parser, cmd))
+        return *code;
+    QStringList seedList;
+    for (std::uint64_t s : o.seeds)
+        seedList << QString::number(s);
+    const QStringList arguments = canonicalArguments(QStringLiteral("intention"),
+        {{QStringLiteral("data"), o.dataset}, {QStringLiteral("seeds"), seedList.join(QLatin1Char(','))},
+         {QStringLiteral("epochs"), QString::number(o.epochs)}, {QStringLiteral("transfer"), o.transferDir},
+         {QStringLiteral("threads"), threads > 0 ? QString::number(threads) : QString()}, {QStringLiteral("device"), computeDevice()}},
+        o.outDir);
+    o.commandLine = QStringLiteral("xtas ") + arguments.join(QLatin1Char(' '));
+    const ExperimentPlan plan = intentionPlan(o);
+    if (!mode.slurmDir.isEmpty())
+        return submitToSlurm(plan, mode, arguments, threads, cmd);
+    if (mode.collect) {
+        auto report = collectIntentionExperiment(o);
+        if (!report) {
+            err() << "xtas " << cmd << ": " << report.error() << "\n";
+            return 1;
+        }
+        out() << report->markdown;
+        out().flush();
+        return 0;
+    }
+    const int used = setTorchThreads(threads);
     installInterruptHandler();
+    if (mode.runIndex >= 0) {
+        if (std::size_t(mode.runIndex) >= plan.runs.size())
+            return usageError(parser, cmd, QStringLiteral("--run-index %1: the plan has runs 0 to %2").arg(mode.runIndex).arg(int(plan.runs.size()) - 1));
+        err() << "xtas " << cmd << ": run " << mode.runIndex << " of " << plan.runs.size() << " (" << plan.runs[std::size_t(mode.runIndex)].name
+              << "), " << o.epochs << " epochs, " << used << " threads on " << computeDevice() << "\n";
+        err().flush();
+        if (auto ok = runIntentionRun(o, mode.runIndex, logLine, &interruptFlag()); !ok) {
+            err() << "xtas " << cmd << ": " << ok.error() << "\n";
+            return interruptFlag().load() ? 130 : 1;
+        }
+        out() << plan.runs[std::size_t(mode.runIndex)].name << ": done\n";
+        out().flush();
+        return 0;
+    }
+    err() << "xtas " << cmd << ": " << o.seeds.size() << " seeds x " << plan.runs.size() / o.seeds.size() << " runs, " << o.epochs << " epochs, "
+          << used << " threads on " << computeDevice() << "\n";
+    err().flush();
     auto report = runIntentionExperiment(o, logLine, &interruptFlag());
     if (!report) {
-        err() << "xtas experiment intention: " << report.error() << "\n";
+        err() << "xtas " << cmd << ": " << report.error() << "\n";
         return interruptFlag().load() ? 130 : 1;
     }
-    out() << *report;
+    out() << report->markdown;
     out().flush();
     return 0;
 }

@@ -2,6 +2,7 @@
 
 #include "common/atomicfile.h"
 #include "common/chart.h"
+#include "common/textio.h"
 #include "data/dataset.h"
 #include "eval/seedstats.h"
 #include "experiments/trainedbundle.h"
@@ -12,11 +13,14 @@
 #include "ml/splitinference.h"
 #include "ml/trainingset.h"
 
+#include <QCryptographicHash>
 #include <QDir>
 #include <QJsonArray>
 #include <QJsonDocument>
 
 #include <cmath>
+#include <map>
+#include <optional>
 
 namespace xtas {
 
@@ -59,138 +63,410 @@ double at(const QJsonObject &o, const QStringList &path)
     return v.toDouble();
 }
 
+SegmentationScores scoresFromJson(const QJsonObject &o)
+{
+    SegmentationScores s;
+    s.accuracy = o.value(QStringLiteral("acc")).toDouble();
+    s.edit = o.value(QStringLiteral("edit")).toDouble();
+    s.f1 = {o.value(QStringLiteral("f1_10")).toDouble(), o.value(QStringLiteral("f1_25")).toDouble(), o.value(QStringLiteral("f1_50")).toDouble()};
+    s.videos = o.value(QStringLiteral("videos")).toInt();
+    s.frames = qint64(o.value(QStringLiteral("frames")).toDouble());
+    return s;
+}
+
+// The kinds of run, in the order of a seed's runs within a wave.
+enum class Kind { Hand, CausalHand, Offline, Causal };
+
+struct KindInfo {
+    Kind kind;
+    QString key, name, domain;
+    bool causal;
+    int wave;      // 0: pretraining, 1: fine-tuning
+    Kind init;     // the run it starts from (wave 1)
+    bool offline;  // trained here only without --transfer
+};
+
+const KindInfo kKinds[] = {
+    {Kind::Hand, QStringLiteral("hand_only"), QStringLiteral("Hand-Only"), QStringLiteral("hand"), false, 0, Kind::Hand, true},
+    {Kind::CausalHand, QStringLiteral("causal_hand"), QStringLiteral("causal Hand-Only"), QStringLiteral("hand"), true, 0, Kind::CausalHand, false},
+    {Kind::Offline, QStringLiteral("human_to_robot"), QStringLiteral("Human-to-Robot"), QStringLiteral("robot"), false, 1, Kind::Hand, true},
+    {Kind::Causal, QStringLiteral("causal_h2r"), QStringLiteral("causal Human-to-Robot"), QStringLiteral("robot"), true, 1, Kind::CausalHand, false},
+};
+
+const KindInfo &info(Kind k)
+{
+    for (const KindInfo &i : kKinds)
+        if (i.kind == k)
+            return i;
+    return kKinds[0];
+}
+
+struct RunSpec {
+    const KindInfo *kind = nullptr;
+    std::uint64_t seed = 0;
+    QString name;
+};
+
+QString runName(Kind k, std::uint64_t seed) { return QStringLiteral("%1_s%2").arg(info(k).key).arg(seed); }
+
+// Wave by wave, seed by seed, so that a wave is a contiguous index range (one job array).
+std::vector<RunSpec> intentionRuns(const IntentionOptions &options)
+{
+    std::vector<RunSpec> runs;
+    for (int wave = 0; wave < 2; ++wave)
+        for (const std::uint64_t seed : options.seeds)
+            for (const KindInfo &k : kKinds)
+                if (k.wave == wave && (!k.offline || options.transferDir.isEmpty()))
+                    runs.push_back({&k, seed, runName(k.kind, seed)});
+    return runs;
+}
+
+QString bundlePath(const IntentionOptions &options, Kind k, std::uint64_t seed)
+{
+    return QDir(options.outDir).filePath(QStringLiteral("bundles/%1").arg(runName(k, seed)));
+}
+
+// The offline Human-to-Robot model: from the transfer study or trained here.
+QString offlineBundle(const IntentionOptions &options, std::uint64_t seed)
+{
+    if (options.transferDir.isEmpty())
+        return bundlePath(options, Kind::Offline, seed);
+    return QDir(options.transferDir).filePath(QStringLiteral("bundles/%1").arg(runName(Kind::Offline, seed)));
+}
+
+QString runFile(const IntentionOptions &options, const QString &name) { return QDir(options.outDir).filePath(QStringLiteral("runs/%1.json").arg(name)); }
+
+// What a run file must say to belong to these options.
+QJsonObject runKey(const IntentionOptions &options, const RunSpec &run)
+{
+    return {{QStringLiteral("run"), run.name},
+            {QStringLiteral("seed"), double(run.seed)},
+            {QStringLiteral("epochs"), options.epochs},
+            {QStringLiteral("transfer"), options.transferDir}};
+}
+
+// The task model's identity: a run scored with another one (robot_train's labels changed) is stale.
+QString taskHash(const TaskModel &task)
+{
+    return QString::fromLatin1(QCryptographicHash::hash(QJsonDocument(task.toJson()).toJson(QJsonDocument::Compact), QCryptographicHash::Sha256).toHex());
+}
+
+QString bundleState(const QString &folder)
+{
+    auto b = ModelBundle::read(folder);
+    return b ? QStringLiteral("bundle %1 after %2 of %3 epochs").arg(b->state).arg(b->history.size()).arg(b->recipe.epochs) : QStringLiteral("no bundle");
+}
+
+// Empty when `folder` holds finished weights (with this SHA-256, when given), else its state.
+QString weightsProblem(const QString &folder, const std::optional<QString> &sha = std::nullopt)
+{
+    auto b = ModelBundle::read(folder);
+    if (!b || b->state != QLatin1String("complete") || (sha && b->sha256(QStringLiteral("model.pt")) != *sha))
+        return bundleState(folder);
+    return QString();
+}
+
+// The causal model: calibrated, then streamed over robot_test and robot_cal with the task model.
+Expected<QJsonObject> scoreCausal(const QString &causal, const Dataset &ds, const TaskModel &task, const std::atomic<bool> *cancel, SeedResult *r)
+{
+    // Calibrate the causal model (its sets feed the step sets and the alerts).
+    auto model = Segmenter::load(causal);
+    if (!model)
+        return Error{model.error()};
+    auto calibrated = calibrateBundle(*model, ds, QStringLiteral("robot_val"), QStringLiteral("robot_cal"), Alpha{1, 10});
+    if (!calibrated)
+        return Error{calibrated.error()};
+    ModelBundle bundle = model->bundle();
+    bundle.calibration = calibrated->json;
+    if (auto ok = bundle.writeJson(); !ok)
+        return Error{ok.error()};
+    model = Segmenter::load(causal);
+    if (!model)
+        return Error{model.error()};
+    auto calibration = intentCalibration(model->bundle(), ds.vocabulary.size());
+    if (!calibration)
+        return Error{calibration.error()};
+    const std::vector<StreamRef> testRefs = ds.streamsInSplit(QStringLiteral("robot_test"));
+    const IntentOptions io = defaultIntentOptions(model->bundle(), *calibration, ds.stream(testRefs.front()).fps.value());
+    auto test = traceSplit(*model, ds, QStringLiteral("robot_test"), task, *calibration, io, true, cancel);
+    auto cal = test ? traceSplit(*model, ds, QStringLiteral("robot_cal"), task, *calibration, io, true, cancel) : Expected<std::vector<StreamTrace>>(Error{test.error()});
+    IntentOptions post = io;
+    post.postProcess = true;
+    auto testPost = cal ? traceSplit(*model, ds, QStringLiteral("robot_test"), task, *calibration, post, true, cancel)
+                        : Expected<std::vector<StreamTrace>>(Error{cal.error()});
+    if (!testPost)
+        return Error{testPost.error()};
+    r->causal = scoreTraces(*test, ds.vocabulary);
+    r->causalPost = scoreTraces(*testPost, ds.vocabulary);
+    AnticipationOptions ao;
+    ao.alpha = Alpha{1, 10};
+    ao.confirmFrames = io.mistakes.minFrames;
+    const std::optional<ConformalThresholds> next = calibrateNextAction(*cal, ao);
+    r->anticipation = evaluateAnticipation(task, *test, ao, next, frameScores(*cal));
+    for (int target : kNextTargets) {
+        AnticipationOptions level = ao;
+        level.alpha = Alpha::fromTargetPercent(target);
+        const std::optional<ConformalThresholds> q = calibrateNextAction(*cal, level);
+        r->curve.push_back(q ? nextActionSetCoverage(*test, q->qGlobal, ao.tauSeconds) : std::make_pair(0.0, 0.0));
+    }
+    r->leads = earlyIntention(task, *test, next ? std::optional<double>(next->qGlobal) : std::nullopt).leadSeconds;
+    QJsonArray curve, leads;
+    for (std::size_t k = 0; k < kNextTargets.size(); ++k)
+        curve.append(QJsonObject{{QStringLiteral("target"), kNextTargets[k]},
+                                 {QStringLiteral("coverage"), r->curve[k].first},
+                                 {QStringLiteral("set_size"), r->curve[k].second}});
+    for (double s : r->leads)
+        leads.append(s);
+    return QJsonObject{{QStringLiteral("causal"), r->causal.toJson()},
+                       {QStringLiteral("causal_post_processed"), r->causalPost.toJson()},
+                       {QStringLiteral("anticipation"), r->anticipation},
+                       {QStringLiteral("next_action_coverage"), curve},
+                       {QStringLiteral("leads"), leads}};
+}
+
+Expected<SegmentationScores> scoreOffline(const QString &bundle, const Dataset &ds)
+{
+    auto model = Segmenter::load(bundle);
+    if (!model)
+        return Error{model.error()};
+    auto logits = splitLogits(*model, ds, QStringLiteral("robot_test"));
+    if (!logits)
+        return Error{logits.error()};
+    return scoreLogits(*logits, ds.vocabulary);
+}
+
 } // namespace
 
-Expected<QString> runIntentionExperiment(const IntentionOptions &options, const std::function<void(const QString &)> &log,
-                                         const std::atomic<bool> *cancel)
+ExperimentPlan intentionPlan(const IntentionOptions &options)
+{
+    ExperimentPlan plan;
+    plan.experiment = QStringLiteral("intention");
+    const std::vector<RunSpec> runs = intentionRuns(options);
+    for (const RunSpec &r : runs) {
+        PlannedRun p{r.name, QStringLiteral("%1, seed %2").arg(r.kind->name).arg(r.seed), {}};
+        if (r.kind->wave == 1)
+            for (std::size_t i = 0; i < runs.size(); ++i)
+                if (runs[i].seed == r.seed && runs[i].kind->kind == r.kind->init)
+                    p.after.push_back(int(i));
+        plan.runs.push_back(p);
+    }
+    return plan;
+}
+
+Expected<void> runIntentionRun(const IntentionOptions &options, int index, const std::function<void(const QString &)> &log,
+                               const std::atomic<bool> *cancel)
+{
+    const std::vector<RunSpec> runs = intentionRuns(options);
+    if (index < 0 || std::size_t(index) >= runs.size())
+        return makeError(QStringLiteral("--run-index %1: the intention experiment has runs 0 to %2").arg(index).arg(int(runs.size()) - 1));
+    const RunSpec &run = runs[std::size_t(index)];
+    const KindInfo &k = *run.kind;
+    const std::uint64_t seed = run.seed;
+    auto ds = Dataset::open(options.dataset);
+    if (!ds)
+        return Error{ds.error()};
+    // What the scoring needs, checked before any training: the splits and the task model.
+    for (const QString &split : {QStringLiteral("robot_test"), QStringLiteral("robot_cal")})
+        if (ds->streamsInSplit(split).empty())
+            return makeError(QStringLiteral("%1: the split \"%2\" has no streams").arg(ds->root, split));
+    auto task = learnTaskModel(*ds, {QStringLiteral("robot_train")});
+    if (!task)
+        return Error{task.error()};
+    auto train = loadTrainingSet(*ds, k.domain + QStringLiteral("_train"));
+    if (!train)
+        return Error{train.error()};
+    auto val = loadTrainingSet(*ds, k.domain + QStringLiteral("_val"));
+    if (!val)
+        return Error{val.error()};
+    const QDir out(options.outDir);
+    if (!QDir().mkpath(out.filePath(QStringLiteral("runs"))) || !QDir().mkpath(out.filePath(QStringLiteral("bundles"))))
+        return makeError(QStringLiteral("%1: cannot create the folders runs and bundles").arg(options.outDir));
+
+    const QString what = QStringLiteral("%1, seed %2").arg(k.name).arg(seed);
+    const QString bundle = bundlePath(options, k.kind, seed);
+    const QString init = k.wave == 1 ? bundlePath(options, k.init, seed) : QString();
+    if (!init.isEmpty())
+        if (const QString problem = weightsProblem(init); !problem.isEmpty()) {
+            int needed = 0;
+            while (std::size_t(needed) < runs.size() && runs[std::size_t(needed)].name != runName(k.init, seed))
+                ++needed;
+            return makeError(QStringLiteral("%1 needs the finished %2 run of seed %3 (%4, run %5) first; %6: %7")
+                                 .arg(what, info(k.init).name).arg(seed).arg(runName(k.init, seed)).arg(needed).arg(init, problem));
+        }
+    const QString offline = offlineBundle(options, seed);
+    if (k.kind == Kind::Causal && !options.transferDir.isEmpty())
+        if (const QString problem = weightsProblem(offline); !problem.isEmpty())
+            return makeError(QStringLiteral("%1: no finished Human-to-Robot bundle of seed %2 in the transfer folder (%3)").arg(offline).arg(seed).arg(problem));
+
+    QStringList commands{QStringLiteral("xtas train --data %1 --domain %2 --split train --val val%3 --epochs %4 --seed %5%6 --out %7")
+                             .arg(ds->root, k.domain, k.causal && init.isEmpty() ? QStringLiteral(" --causal") : QString()).arg(options.epochs).arg(seed)
+                             .arg(init.isEmpty() ? QString() : QStringLiteral(" --init ") + init, bundle)};
+    TrainOptions t;
+    t.config = ModelConfig::defaults(QStringLiteral("mstcnpp"));
+    t.config.featureDim = train->featureDim();
+    t.causal = k.causal;
+    t.recipe.epochs = options.epochs;
+    t.recipe.warmupEpochs = std::min(t.recipe.warmupEpochs, options.epochs);
+    t.recipe.seed = seed;
+    t.outDir = bundle;
+    t.initBundle = init;
+    t.data = {{QStringLiteral("dataset"), ds->root}, {QStringLiteral("experiment"), QStringLiteral("intention")}};
+    if (auto ok = ensureTrained(*train, &*val, ds->vocabulary, t, what, log, cancel); !ok)
+        return Error{ok.error()};
+
+    QJsonObject record = runKey(options, run);
+    record.insert(QStringLiteral("experiment"), QStringLiteral("intention"));
+    record.insert(QStringLiteral("index"), index);
+    record.insert(QStringLiteral("what"), what);
+    record.insert(QStringLiteral("bundle"), bundle);
+    if (k.kind == Kind::Offline) {
+        auto scores = scoreOffline(bundle, *ds);
+        if (!scores)
+            return Error{scores.error()};
+        log(QStringLiteral("%1 on robot_test: Edit %2 Acc %3").arg(what).arg(scores->edit, 0, 'f', 2).arg(scores->accuracy, 0, 'f', 2));
+        record.insert(QStringLiteral("offline"), scores->toJson());
+    }
+    if (k.kind == Kind::Causal) {
+        log(QStringLiteral("seed %1: scoring on robot_test").arg(seed));
+        SeedResult r;
+        auto scored = scoreCausal(bundle, *ds, *task, cancel, &r);
+        if (!scored)
+            return Error{scored.error()};
+        for (auto it = scored->begin(); it != scored->end(); ++it)
+            record.insert(it.key(), it.value());
+        const QString taskPath = out.filePath(QStringLiteral("TASK.json"));
+        commands << QStringLiteral("xtas calibrate --model %1 --data %2 --val robot_val --cal robot_cal --alpha 0.1").arg(bundle, ds->root)
+                 << QStringLiteral("xtas eval --model %1 --data %2 --split robot_test").arg(offline, ds->root)
+                 << QStringLiteral("xtas eval --model %1 --data %2 --split robot_test").arg(bundle, ds->root)
+                 << QStringLiteral("xtas anticipate --model %1 --task %2 --data %3 --split robot_test --cal robot_cal --causal [--post-process]")
+                        .arg(bundle, taskPath, ds->root);
+        record.insert(QStringLiteral("task_sha256"), taskHash(*task));
+        QString line = QStringLiteral("seed %1: causal Edit %2 Acc %3; + post-processing Edit %4 Acc %5; next top-1 %6")
+                           .arg(seed).arg(r.causal.edit, 0, 'f', 2).arg(r.causal.accuracy, 0, 'f', 2).arg(r.causalPost.edit, 0, 'f', 2)
+                           .arg(r.causalPost.accuracy, 0, 'f', 2).arg(at(r.anticipation, {QStringLiteral("next_action"), QStringLiteral("top1")}), 0, 'f', 1);
+        // With --transfer the offline model is no run of this plan: scored here, its weights recorded.
+        if (!options.transferDir.isEmpty()) {
+            auto scores = scoreOffline(offline, *ds);
+            if (!scores)
+                return Error{scores.error()};
+            auto b = ModelBundle::read(offline);
+            if (!b)
+                return Error{b.error()};
+            record.insert(QStringLiteral("offline"), scores->toJson());
+            record.insert(QStringLiteral("offline_bundle"), offline);
+            record.insert(QStringLiteral("offline_sha256"), b->sha256(QStringLiteral("model.pt")));
+            line += QStringLiteral("; offline Edit %1 Acc %2").arg(scores->edit, 0, 'f', 2).arg(scores->accuracy, 0, 'f', 2);
+        }
+        log(line);
+    }
+    // Read after scoring: the calibration rewrote model.json, never the weights.
+    auto trained = ModelBundle::read(bundle);
+    if (!trained)
+        return Error{trained.error()};
+    record.insert(QStringLiteral("model_sha256"), trained->sha256(QStringLiteral("model.pt")));
+    record.insert(QStringLiteral("commands"), QJsonArray::fromStringList(commands));
+    return writeFileAtomically(runFile(options, run.name), QJsonDocument(record).toJson(QJsonDocument::Indented));
+}
+
+Expected<IntentionReport> runIntentionExperiment(const IntentionOptions &options, const std::function<void(const QString &)> &log,
+                                                 const std::atomic<bool> *cancel)
+{
+    const ExperimentPlan plan = intentionPlan(options);
+    for (int i = 0; i < int(plan.runs.size()); ++i)
+        if (auto ok = runIntentionRun(options, i, log, cancel); !ok)
+            return Error{ok.error()};
+    return collectIntentionExperiment(options);
+}
+
+Expected<IntentionReport> collectIntentionExperiment(const IntentionOptions &options)
 {
     auto ds = Dataset::open(options.dataset);
     if (!ds)
         return Error{ds.error()};
     const QDir out(options.outDir);
-    if (!QDir().mkpath(out.filePath(QStringLiteral("bundles"))))
-        return makeError(QStringLiteral("%1: cannot create the folder").arg(options.outDir));
-    std::map<QString, TrainingSet> sets;
-    for (const QString &split : {QStringLiteral("hand_train"), QStringLiteral("hand_val"), QStringLiteral("robot_train"), QStringLiteral("robot_val")}) {
-        auto set = loadTrainingSet(*ds, split);
-        if (!set)
-            return Error{set.error()};
-        sets.emplace(split, std::move(*set));
-    }
+    // Learned again (labels only, cheap): the file the report's commands name.
     auto task = learnTaskModel(*ds, {QStringLiteral("robot_train")});
     if (!task)
         return Error{task.error()};
+    const QString taskSha = taskHash(*task);
+    const std::vector<RunSpec> runs = intentionRuns(options);
+    std::map<QString, QJsonObject> records;
+    QStringList missing;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        const RunSpec &run = runs[i];
+        const QString path = runFile(options, run.name);
+        const QString bundle = bundlePath(options, run.kind->kind, run.seed);
+        auto bytes = readWholeFile(path, 16 << 20);
+        if (!bytes) {
+            missing << QStringLiteral("%1 (run %2: no %3; %4)").arg(run.name).arg(i).arg(path, bundleState(bundle));
+            continue;
+        }
+        QJsonParseError perr;
+        const QJsonObject o = QJsonDocument::fromJson(*bytes, &perr).object();
+        if (perr.error != QJsonParseError::NoError) {
+            missing << QStringLiteral("%1 (run %2: %3 at offset %4: %5)").arg(run.name).arg(i).arg(path).arg(perr.offset).arg(perr.errorString());
+            continue;
+        }
+        const QJsonObject key = runKey(options, run);
+        QStringList other;
+        for (auto it = key.begin(); it != key.end(); ++it)
+            if (o.value(it.key()) != it.value())
+                other << QStringLiteral("%1 %2, not %3").arg(it.key(), o.value(it.key()).toVariant().toString(), it.value().toVariant().toString());
+        if (!other.isEmpty()) {
+            missing << QStringLiteral("%1 (run %2: %3 was made with other options: %4)").arg(run.name).arg(i).arg(path, other.join(QStringLiteral("; ")));
+            continue;
+        }
+        if (const QString problem = weightsProblem(bundle, o.value(QStringLiteral("model_sha256")).toString()); !problem.isEmpty()) {
+            missing << QStringLiteral("%1 (run %2: %3 does not describe the weights in %4 now; %5)").arg(run.name).arg(i).arg(path, bundle, problem);
+            continue;
+        }
+        const bool scoresOffline = run.kind->kind == Kind::Offline || (run.kind->kind == Kind::Causal && !options.transferDir.isEmpty());
+        if ((scoresOffline && !o.value(QStringLiteral("offline")).isObject()) ||
+            (run.kind->kind == Kind::Causal && !o.value(QStringLiteral("anticipation")).isObject())) {
+            missing << QStringLiteral("%1 (run %2: %3 has no scores)").arg(run.name).arg(i).arg(path);
+            continue;
+        }
+        if (run.kind->kind == Kind::Causal && o.value(QStringLiteral("task_sha256")).toString() != taskSha) {
+            missing << QStringLiteral("%1 (run %2: %3 was scored with another task model; the labels of robot_train have changed since)").arg(run.name).arg(i).arg(path);
+            continue;
+        }
+        if (run.kind->kind == Kind::Causal && !options.transferDir.isEmpty()) {
+            const QString offline = offlineBundle(options, run.seed);
+            if (const QString problem = weightsProblem(offline, o.value(QStringLiteral("offline_sha256")).toString()); !problem.isEmpty()) {
+                missing << QStringLiteral("%1 (run %2: %3 does not describe the offline weights in %4 now; %5)").arg(run.name).arg(i).arg(path, offline, problem);
+                continue;
+            }
+        }
+        records.emplace(run.name, o);
+    }
+    if (!missing.isEmpty())
+        return makeError(QStringLiteral("%1: %2 of %3 runs of the intention experiment have not finished: %4. Run them (xtas experiment intention ... "
+                                        "--run-index I, the same options), or look at %5 for a cluster's logs")
+                             .arg(options.outDir).arg(missing.size()).arg(runs.size()).arg(missing.join(QStringLiteral(", ")), out.filePath(QStringLiteral("logs"))));
+
     const QString taskPath = out.filePath(QStringLiteral("TASK.json"));
     if (auto ok = task->write(taskPath); !ok)
         return Error{ok.error()};
     QStringList commands{QStringLiteral("xtas task learn --data %1 --split robot_train --out %2").arg(ds->root, taskPath)};
-
     std::vector<SeedResult> results;
     for (const std::uint64_t seed : options.seeds) {
-        const auto trainOptions = [&](const QString &bundle, const QString &init, bool causal) {
-            TrainOptions t;
-            t.config = ModelConfig::defaults(QStringLiteral("mstcnpp"));
-            t.config.featureDim = sets.at(QStringLiteral("robot_train")).featureDim();
-            t.causal = causal;
-            t.recipe.epochs = options.epochs;
-            t.recipe.warmupEpochs = std::min(t.recipe.warmupEpochs, options.epochs);
-            t.recipe.seed = seed;
-            t.outDir = bundle;
-            t.initBundle = init;
-            t.data = {{QStringLiteral("dataset"), ds->root}, {QStringLiteral("experiment"), QStringLiteral("intention")}};
-            return t;
-        };
-        const auto train = [&](const QString &bundle, const QString &domain, const QString &init, bool causal, const QString &what) -> Expected<void> {
-            const TrainingSet &t = sets.at(domain + QStringLiteral("_train"));
-            const TrainingSet &v = sets.at(domain + QStringLiteral("_val"));
-            commands << QStringLiteral("xtas train --data %1 --domain %2 --split train --val val%3 --epochs %4 --seed %5%6 --out %7")
-                            .arg(ds->root, domain, causal && init.isEmpty() ? QStringLiteral(" --causal") : QString()).arg(options.epochs).arg(seed)
-                            .arg(init.isEmpty() ? QString() : QStringLiteral(" --init ") + init, bundle);
-            return ensureTrained(t, &v, ds->vocabulary, trainOptions(bundle, init, causal), QStringLiteral("%1, seed %2").arg(what).arg(seed), log, cancel);
-        };
-        // The offline Human-to-Robot model, from the transfer study or trained here.
-        const QString bundles = options.transferDir.isEmpty() ? out.filePath(QStringLiteral("bundles")) : QDir(options.transferDir).filePath(QStringLiteral("bundles"));
-        const QString offline = QDir(bundles).filePath(QStringLiteral("human_to_robot_s%1").arg(seed));
-        if (options.transferDir.isEmpty()) {
-            const QString hand = QDir(bundles).filePath(QStringLiteral("hand_only_s%1").arg(seed));
-            if (auto ok = train(hand, QStringLiteral("hand"), QString(), false, QStringLiteral("Hand-Only")); !ok)
-                return Error{ok.error()};
-            if (auto ok = train(offline, QStringLiteral("robot"), hand, false, QStringLiteral("Human-to-Robot")); !ok)
-                return Error{ok.error()};
-        } else if (auto b = ModelBundle::read(offline); !b || b->state != QLatin1String("complete")) {
-            return makeError(QStringLiteral("%1: no finished Human-to-Robot bundle of seed %2 in the transfer folder%3")
-                                 .arg(offline).arg(seed).arg(b ? QString() : QStringLiteral(" (") + b.error() + QLatin1Char(')')));
-        }
-        const QString causalHand = out.filePath(QStringLiteral("bundles/causal_hand_s%1").arg(seed));
-        const QString causal = out.filePath(QStringLiteral("bundles/causal_h2r_s%1").arg(seed));
-        if (auto ok = train(causalHand, QStringLiteral("hand"), QString(), true, QStringLiteral("causal Hand-Only")); !ok)
-            return Error{ok.error()};
-        if (auto ok = train(causal, QStringLiteral("robot"), causalHand, true, QStringLiteral("causal Human-to-Robot")); !ok)
-            return Error{ok.error()};
-
-        // Calibrate the causal model (its sets feed the step sets and the alerts).
-        auto model = Segmenter::load(causal);
-        if (!model)
-            return Error{model.error()};
-        auto calibrated = calibrateBundle(*model, *ds, QStringLiteral("robot_val"), QStringLiteral("robot_cal"), Alpha{1, 10});
-        if (!calibrated)
-            return Error{calibrated.error()};
-        ModelBundle bundle = model->bundle();
-        bundle.calibration = calibrated->json;
-        if (auto ok = bundle.writeJson(); !ok)
-            return Error{ok.error()};
-        commands << QStringLiteral("xtas calibrate --model %1 --data %2 --val robot_val --cal robot_cal --alpha 0.1").arg(causal, ds->root);
-        model = Segmenter::load(causal);
-        if (!model)
-            return Error{model.error()};
-
-        log(QStringLiteral("seed %1: scoring on robot_test").arg(seed));
+        for (const Kind k : {Kind::Hand, Kind::Offline, Kind::CausalHand, Kind::Causal})
+            if (const auto it = records.find(runName(k, seed)); it != records.end())
+                for (const QJsonValue &c : it->second.value(QStringLiteral("commands")).toArray())
+                    commands << c.toString();
+        const QJsonObject &causal = records.at(runName(Kind::Causal, seed));
+        const QJsonObject &offline = options.transferDir.isEmpty() ? records.at(runName(Kind::Offline, seed)) : causal;
         SeedResult r;
         r.seed = seed;
-        auto offlineModel = Segmenter::load(offline);
-        if (!offlineModel)
-            return Error{offlineModel.error()};
-        auto offlineLogits = splitLogits(*offlineModel, *ds, QStringLiteral("robot_test"));
-        if (!offlineLogits)
-            return Error{offlineLogits.error()};
-        r.offline = scoreLogits(*offlineLogits, ds->vocabulary);
-        auto calibration = intentCalibration(model->bundle(), ds->vocabulary.size());
-        if (!calibration)
-            return Error{calibration.error()};
-        const std::vector<StreamRef> testRefs = ds->streamsInSplit(QStringLiteral("robot_test"));
-        if (testRefs.empty())
-            return makeError(QStringLiteral("%1: the split \"robot_test\" has no streams").arg(ds->root));
-        const IntentOptions io = defaultIntentOptions(model->bundle(), *calibration, ds->stream(testRefs.front()).fps.value());
-        auto test = traceSplit(*model, *ds, QStringLiteral("robot_test"), *task, *calibration, io, true, cancel);
-        auto cal = test ? traceSplit(*model, *ds, QStringLiteral("robot_cal"), *task, *calibration, io, true, cancel) : Expected<std::vector<StreamTrace>>(Error{test.error()});
-        IntentOptions post = io;
-        post.postProcess = true;
-        auto testPost = cal ? traceSplit(*model, *ds, QStringLiteral("robot_test"), *task, *calibration, post, true, cancel)
-                            : Expected<std::vector<StreamTrace>>(Error{cal.error()});
-        if (!testPost)
-            return Error{testPost.error()};
-        r.causal = scoreTraces(*test, ds->vocabulary);
-        r.causalPost = scoreTraces(*testPost, ds->vocabulary);
-        AnticipationOptions ao;
-        ao.alpha = Alpha{1, 10};
-        ao.confirmFrames = io.mistakes.minFrames;
-        const std::optional<ConformalThresholds> next = calibrateNextAction(*cal, ao);
-        r.anticipation = evaluateAnticipation(*task, *test, ao, next, frameScores(*cal));
-        for (int target : kNextTargets) {
-            AnticipationOptions level = ao;
-            level.alpha = Alpha::fromTargetPercent(target);
-            const std::optional<ConformalThresholds> q = calibrateNextAction(*cal, level);
-            r.curve.push_back(q ? nextActionSetCoverage(*test, q->qGlobal, ao.tauSeconds) : std::make_pair(0.0, 0.0));
-        }
-        r.leads = earlyIntention(*task, *test, next ? std::optional<double>(next->qGlobal) : std::nullopt).leadSeconds;
-        commands << QStringLiteral("xtas eval --model %1 --data %2 --split robot_test").arg(offline, ds->root)
-                 << QStringLiteral("xtas eval --model %1 --data %2 --split robot_test").arg(causal, ds->root)
-                 << QStringLiteral("xtas anticipate --model %1 --task %2 --data %3 --split robot_test --cal robot_cal --causal [--post-process]")
-                        .arg(causal, taskPath, ds->root);
-        log(QStringLiteral("seed %1: offline Edit %2 Acc %3; causal Edit %4 Acc %5; + post-processing Edit %6 Acc %7; next top-1 %8")
-                .arg(seed).arg(r.offline.edit, 0, 'f', 2).arg(r.offline.accuracy, 0, 'f', 2).arg(r.causal.edit, 0, 'f', 2)
-                .arg(r.causal.accuracy, 0, 'f', 2).arg(r.causalPost.edit, 0, 'f', 2).arg(r.causalPost.accuracy, 0, 'f', 2)
-                .arg(at(r.anticipation, {QStringLiteral("next_action"), QStringLiteral("top1")}), 0, 'f', 1));
+        r.offline = scoresFromJson(offline.value(QStringLiteral("offline")).toObject());
+        r.causal = scoresFromJson(causal.value(QStringLiteral("causal")).toObject());
+        r.causalPost = scoresFromJson(causal.value(QStringLiteral("causal_post_processed")).toObject());
+        r.anticipation = causal.value(QStringLiteral("anticipation")).toObject();
+        for (const QJsonValue &v : causal.value(QStringLiteral("next_action_coverage")).toArray())
+            r.curve.emplace_back(v.toObject().value(QStringLiteral("coverage")).toDouble(), v.toObject().value(QStringLiteral("set_size")).toDouble());
+        r.curve.resize(kNextTargets.size(), {0.0, 0.0});
+        for (const QJsonValue &v : causal.value(QStringLiteral("leads")).toArray())
+            r.leads.push_back(v.toDouble());
         results.push_back(std::move(r));
     }
 
@@ -347,12 +623,16 @@ Expected<QString> runIntentionExperiment(const IntentionOptions &options, const 
                            {QStringLiteral("command"), options.commandLine},
                            {QStringLiteral("commands"), QJsonArray::fromStringList(commands)},
                            {QStringLiteral("seeds"), seedsJson}};
+    IntentionReport report;
+    report.markdown = md;
+    report.csv = csv;
+    report.json = QJsonDocument(root).toJson(QJsonDocument::Indented);
     for (const auto &[name, bytes] : {std::pair{QStringLiteral("intention.md"), md.toUtf8()},
                                       {QStringLiteral("intention.csv"), csv.toUtf8()},
-                                      {QStringLiteral("intention.json"), QJsonDocument(root).toJson(QJsonDocument::Indented)}})
+                                      {QStringLiteral("intention.json"), report.json}})
         if (auto ok = writeFileAtomically(out.filePath(name), bytes); !ok)
             return Error{ok.error()};
-    return md;
+    return report;
 }
 
 } // namespace xtas
