@@ -40,6 +40,20 @@ std::optional<int> parseSeeds(const QCommandLineParser &parser, const QString &c
     return std::nullopt;
 }
 
+// --collect: the table on stdout, or which runs are missing (exit 1).
+template <typename Report>
+int printCollected(const Expected<Report> &report, const QString &cmd)
+{
+    if (!report) {
+        err() << "xtas " << cmd << ": " << report.error() << "\n";
+        err().flush();
+        return 1;
+    }
+    out() << report->markdown;
+    out().flush();
+    return 0;
+}
+
 const auto logLine = [](const QString &line) {
     err() << line << "\n";
     err().flush();
@@ -216,16 +230,8 @@ int runTransfer(const QStringList &args)
     const ExperimentPlan plan = transferPlan(o);
     if (!mode.slurmDir.isEmpty())
         return submitToSlurm(plan, mode, arguments, threads, cmd);
-    if (mode.collect) {
-        auto report = collectTransferExperiment(o);
-        if (!report) {
-            err() << "xtas " << cmd << ": " << report.error() << "\n";
-            return 1;
-        }
-        out() << report->markdown;
-        out().flush();
-        return 0;
-    }
+    if (mode.collect)
+        return printCollected(collectTransferExperiment(o), cmd);
     const int used = setTorchThreads(threads);
     installInterruptHandler();
     if (mode.runIndex >= 0) {
@@ -348,16 +354,8 @@ int runIntention(const QStringList &args)
     const ExperimentPlan plan = intentionPlan(o);
     if (!mode.slurmDir.isEmpty())
         return submitToSlurm(plan, mode, arguments, threads, cmd);
-    if (mode.collect) {
-        auto report = collectIntentionExperiment(o);
-        if (!report) {
-            err() << "xtas " << cmd << ": " << report.error() << "\n";
-            return 1;
-        }
-        out() << report->markdown;
-        out().flush();
-        return 0;
-    }
+    if (mode.collect)
+        return printCollected(collectIntentionExperiment(o), cmd);
     const int used = setTorchThreads(threads);
     installInterruptHandler();
     if (mode.runIndex >= 0) {

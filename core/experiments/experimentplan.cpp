@@ -1,12 +1,14 @@
 #include "experiments/experimentplan.h"
 
 #include "common/atomicfile.h"
+#include "common/textio.h"
 
 #include <QDir>
 #include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QJsonParseError>
 #include <QProcess>
 #include <QRegularExpression>
 
@@ -54,6 +56,30 @@ QByteArray ExperimentPlan::toJson() const
                                 {QStringLiteral("after"), after}});
     }
     return QJsonDocument(QJsonObject{{QStringLiteral("experiment"), experiment}, {QStringLiteral("runs"), list}}).toJson(QJsonDocument::Indented);
+}
+
+RunRecord readRunRecord(const QString &path, const QJsonObject &key)
+{
+    RunRecord r;
+    auto bytes = readWholeFile(path, 16 << 20);
+    if (!bytes) {
+        r.problem = QStringLiteral("no %1").arg(path);
+        r.absent = true;
+        return r;
+    }
+    QJsonParseError error;
+    r.json = QJsonDocument::fromJson(*bytes, &error).object();
+    if (error.error != QJsonParseError::NoError) {
+        r.problem = QStringLiteral("%1 at offset %2: %3").arg(path).arg(error.offset).arg(error.errorString());
+        return r;
+    }
+    QStringList other;
+    for (auto it = key.begin(); it != key.end(); ++it)
+        if (r.json.value(it.key()) != it.value())
+            other << QStringLiteral("%1 %2, not %3").arg(it.key(), r.json.value(it.key()).toVariant().toString(), it.value().toVariant().toString());
+    if (!other.isEmpty())
+        r.problem = QStringLiteral("%1 was made with other options: %2").arg(path, other.join(QStringLiteral("; ")));
+    return r;
 }
 
 QString shellQuote(const QString &s)

@@ -16,6 +16,7 @@
 
 #include "common/expected.h"
 
+#include <QJsonObject>
 #include <QString>
 #include <QStringList>
 
@@ -61,6 +62,15 @@ struct SlurmScripts {
     QString wrapper;           // DIR/submit.sh: submits every array with its dependency
     QStringList commands;      // the sbatch commands, for --no-submit to print
 };
+
+// A run's record (DIR/runs/<name>.json) as collect reads it: the object, or why it does not
+// count (no file, not JSON, made with other options than `key`), for collect's message.
+struct RunRecord {
+    QJsonObject json;
+    QString problem; // empty when the record counts
+    bool absent = false; // no file at all: the caller adds what it knows of the run's bundle
+};
+RunRecord readRunRecord(const QString &path, const QJsonObject &key);
 
 // Single-quoted for bash.
 QString shellQuote(const QString &s);

@@ -396,26 +396,12 @@ Expected<IntentionReport> collectIntentionExperiment(const IntentionOptions &opt
         const RunSpec &run = runs[i];
         const QString path = runFile(options, run.name);
         const QString bundle = bundlePath(options, run.kind->kind, run.seed);
-        auto bytes = readWholeFile(path, 16 << 20);
-        if (!bytes) {
-            missing << QStringLiteral("%1 (run %2: no %3; %4)").arg(run.name).arg(i).arg(path, bundleState(bundle));
+        const RunRecord record = readRunRecord(path, runKey(options, run));
+        if (!record.problem.isEmpty()) {
+            missing << QStringLiteral("%1 (run %2: %3%4)").arg(run.name).arg(i).arg(record.problem, record.absent ? QStringLiteral("; ") + bundleState(bundle) : QString());
             continue;
         }
-        QJsonParseError perr;
-        const QJsonObject o = QJsonDocument::fromJson(*bytes, &perr).object();
-        if (perr.error != QJsonParseError::NoError) {
-            missing << QStringLiteral("%1 (run %2: %3 at offset %4: %5)").arg(run.name).arg(i).arg(path).arg(perr.offset).arg(perr.errorString());
-            continue;
-        }
-        const QJsonObject key = runKey(options, run);
-        QStringList other;
-        for (auto it = key.begin(); it != key.end(); ++it)
-            if (o.value(it.key()) != it.value())
-                other << QStringLiteral("%1 %2, not %3").arg(it.key(), o.value(it.key()).toVariant().toString(), it.value().toVariant().toString());
-        if (!other.isEmpty()) {
-            missing << QStringLiteral("%1 (run %2: %3 was made with other options: %4)").arg(run.name).arg(i).arg(path, other.join(QStringLiteral("; ")));
-            continue;
-        }
+        const QJsonObject &o = record.json;
         if (const QString problem = weightsProblem(bundle, o.value(QStringLiteral("model_sha256")).toString()); !problem.isEmpty()) {
             missing << QStringLiteral("%1 (run %2: %3 does not describe the weights in %4 now; %5)").arg(run.name).arg(i).arg(path, bundle, problem);
             continue;

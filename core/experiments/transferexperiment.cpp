@@ -261,26 +261,12 @@ Expected<TransferReport> collectTransferExperiment(const TransferOptions &option
         auto bundle = ModelBundle::read(bundlePath);
         const QString bundleState = bundle ? QStringLiteral("bundle %1 after %2 of %3 epochs").arg(bundle->state).arg(bundle->history.size()).arg(bundle->recipe.epochs)
                                            : QStringLiteral("no bundle");
-        auto bytes = readWholeFile(path, 16 << 20);
-        if (!bytes) {
-            missing << QStringLiteral("%1 (run %2: no %3; %4)").arg(run.name).arg(i).arg(path, bundleState);
+        const RunRecord record = readRunRecord(path, runKey(options, run));
+        if (!record.problem.isEmpty()) {
+            missing << QStringLiteral("%1 (run %2: %3%4)").arg(run.name).arg(i).arg(record.problem, record.absent ? QStringLiteral("; ") + bundleState : QString());
             continue;
         }
-        QJsonParseError perr;
-        const QJsonObject o = QJsonDocument::fromJson(*bytes, &perr).object();
-        if (perr.error != QJsonParseError::NoError) {
-            missing << QStringLiteral("%1 (run %2: %3 at offset %4: %5)").arg(run.name).arg(i).arg(path).arg(perr.offset).arg(perr.errorString());
-            continue;
-        }
-        const QJsonObject key = runKey(options, run);
-        QStringList other;
-        for (auto it = key.begin(); it != key.end(); ++it)
-            if (o.value(it.key()) != it.value())
-                other << QStringLiteral("%1 %2, not %3").arg(it.key(), o.value(it.key()).toVariant().toString(), it.value().toVariant().toString());
-        if (!other.isEmpty()) {
-            missing << QStringLiteral("%1 (run %2: %3 was made with other options: %4)").arg(run.name).arg(i).arg(path, other.join(QStringLiteral("; ")));
-            continue;
-        }
+        const QJsonObject &o = record.json;
         if (!bundle || bundle->state != QLatin1String("complete") || bundle->sha256(QStringLiteral("model.pt")) != o.value(QStringLiteral("model_sha256")).toString()) {
             missing << QStringLiteral("%1 (run %2: %3 does not describe the weights in %4 now; %5)").arg(run.name).arg(i).arg(path, bundlePath, bundleState);
             continue;
