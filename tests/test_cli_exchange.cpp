@@ -125,14 +125,14 @@ private Q_SLOTS:
         QCOMPARE(tiers->at(1).annotations.front().endMs, qint64(2667)); // frame 40 at 15 fps
         QCOMPARE(tiers->at(2).id, QStringLiteral("VLM suggestions"));
         QCOMPARE(tiers->at(2).annotations.front().value, QString::fromUtf8(first) + QStringLiteral(" (accepted)"));
-        if (!QStandardPaths::findExecutable(QStringLiteral("xmllint")).isEmpty()) {
-            QProcess lint;
-            lint.setProcessChannelMode(QProcess::MergedChannels);
-            lint.start(QStringLiteral("xmllint"), {QStringLiteral("--noout"), QStringLiteral("--schema"),
-                                                   QStringLiteral(XTAS_SOURCE_DIR "/tests/data/eaf-3.0-structure.xsd"), eaf});
-            lint.waitForFinished(-1);
-            QVERIFY2(lint.exitCode() == 0, lint.readAll().constData());
-        }
+        if (QStandardPaths::findExecutable(QStringLiteral("xmllint")).isEmpty())
+            QSKIP("xmllint is not installed (Debian: libxml2-utils): the file's structure is not checked");
+        QProcess lint;
+        lint.setProcessChannelMode(QProcess::MergedChannels);
+        lint.start(QStringLiteral("xmllint"), {QStringLiteral("--noout"), QStringLiteral("--schema"),
+                                               QStringLiteral(XTAS_SOURCE_DIR "/tests/data/eaf-3.0-structure.xsd"), eaf});
+        lint.waitForFinished(-1);
+        QVERIFY2(lint.exitCode() == 0, lint.readAll().constData());
     }
 
     void agreeCommandLine()
@@ -193,7 +193,8 @@ private Q_SLOTS:
         test::writeFile(csv, "start_frame,end_frame,label\n0,100,pick_wheel\n100,200,dance\n");
         const test::Run bad = runXtas(QStringList{QStringLiteral("import"), QStringLiteral("csv"), QStringLiteral("--file"), csv} + data);
         QCOMPARE(bad.code, 1);
-        QVERIFY2(bad.err.contains(csv + QStringLiteral(": tier \"bad.csv\" has labels that are not classes of the dataset: \"dance\"")), qPrintable(bad.err));
+        QVERIFY2(bad.err.contains(csv + QStringLiteral(": tier \"bad.csv\" has labels that are not classes of the dataset: \"dance\" (first at line 3)")),
+                 qPrintable(bad.err));
         const QString annotation = ds + QStringLiteral("/annotations/hand_001.json");
         QVERIFY(!QFileInfo::exists(annotation));
         // A good file with a gap, filled by --gap-label; then a second import needs --replace.

@@ -17,6 +17,8 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include <limits>
+
 using namespace xtas;
 
 namespace {
@@ -300,7 +302,7 @@ private Q_SLOTS:
         QTest::addColumn<int>("start2");
         QTest::addColumn<QString>("expected");
         QTest::newRow("unknown labels") << QStringLiteral("pour") << 20
-                                        << QStringLiteral("in.eaf: tier \"t\" has labels that are not classes of the dataset: \"pour\", \"stir\"");
+                                        << QStringLiteral("in.eaf: tier \"t\" has labels that are not classes of the dataset: \"pour\" (first at second), \"stir\"");
         QTest::newRow("overlap") << QStringLiteral("grasp") << 5
                                  << QStringLiteral("in.eaf, second: the span of \"grasp\" (frames 5-30) overlaps the one before it (in.eaf, first, ending at frame 10)");
         QTest::newRow("past the end") << QStringLiteral("grasp") << 100
@@ -318,6 +320,58 @@ private Q_SLOTS:
         auto doc = documentFromTrack(track, QStringLiteral("in.eaf"), QStringLiteral("s1"), 100, threeClasses(), {}, nullptr);
         QVERIFY(!doc);
         QCOMPARE(doc.error(), expected);
+    }
+
+    void aTrackWithNothingToImportIsRefused()
+    {
+        // A header alone, or another export format read as a bare result list: no span at all.
+        for (const LabelTrack &track : {LabelTrack{QStringLiteral("t"), {}}, LabelTrack{QStringLiteral("t"), {{5, 5, QStringLiteral("reach"), {}}}}}) {
+            auto doc = documentFromTrack(track, QStringLiteral("x.json"), QStringLiteral("s1"), 100, threeClasses(), {}, nullptr);
+            QVERIFY(!doc);
+            QCOMPARE(doc.error(), QStringLiteral("x.json: tier \"t\" holds no labelled span to import"));
+        }
+        auto minFormat = parseLabelStudio("[{\"video\": \"/v/s1.mp4\", \"label\": [{\"start\": 0, \"end\": 2}]}]", QStringLiteral("min.json"));
+        QVERIFY(minFormat);
+        QVERIFY(!documentFromTrack(*minFormat, QStringLiteral("min.json"), QStringLiteral("s1"), 100, threeClasses(), {}, nullptr));
+    }
+
+    void extremeRatesAndTimesDoNotOverflow()
+    {
+        // 128-bit intermediate products; the frame of a huge time saturates instead of wrapping.
+        QCOMPARE(frameToMs(std::numeric_limits<int>::max(), Rational{1, 1000000}), qint64(2147483647000000000LL)); // 2.1e18: near the 64-bit limit
+        QCOMPARE(frameToMs(std::numeric_limits<int>::max(), Rational{1, 1000000000}), std::numeric_limits<qint64>::max());
+        QCOMPARE(msToFrame(4294967295LL, Rational{1000, 1}), qint64(4294967295LL));
+        const std::vector<EafTier> tiers{EafTier{QStringLiteral("t"), {{QStringLiteral("a1"), 0, 4294967295LL, QStringLiteral("reach")}}, false}};
+        auto track = eafTierTrack(tiers, QStringLiteral("t"), Rational{1000, 1}, QStringLiteral("big.eaf"));
+        QVERIFY(track);
+        QCOMPARE(track->spans[0].end, std::numeric_limits<int>::max());
+        QVERIFY(track->spans[0].end > track->spans[0].start);
+    }
+
+    void controlCharactersStayOutOfTheXml()
+    {
+        EafExport eaf;
+        eaf.date = QDateTime(QDate(2026, 12, 17), QTime(9, 0), Qt::UTC);
+        eaf.author = QStringLiteral("ann\x01");
+        eaf.fps = Rational{30, 1};
+        eaf.noteTiers = {LabelTrack{QStringLiteral("notes\x02"), {{0, 3, QStringLiteral("odd\x07 text <&> \"quoted\""), {}}}}};
+        auto tiers = parseEaf(writeEaf(eaf), QStringLiteral("ctl.eaf"));
+        QVERIFY2(tiers, qPrintable(tiers.error()));
+        QCOMPARE(tiers->at(0).id, QStringLiteral("notes"));
+        QCOMPARE(tiers->at(0).annotations.at(0).value, QStringLiteral("odd text <&> \"quoted\""));
+    }
+
+    void mistakesAreCutToTheStream()
+    {
+        Mistake before, inside, after;
+        before.type = inside.type = after.type = QStringLiteral("repeated_action");
+        before.start = 0, before.end = 3;    // before a view that starts 3 frames later
+        inside.start = 10, inside.end = 200; // runs past its end
+        after.start = 500, after.end = 510;
+        const LabelTrack track = mistakeTrack(QStringLiteral("m"), {after, inside, before}, 3, 100);
+        QCOMPARE(track.spans.size(), size_t(1));
+        QCOMPARE(track.spans[0].start, 7);
+        QCOMPARE(track.spans[0].end, 100);
     }
 
     void csvRoundTrip()
@@ -394,11 +448,15 @@ private Q_SLOTS:
         auto ambiguous = parseLabelStudio(two, QStringLiteral("ls.json"));
         QVERIFY(!ambiguous);
         QCOMPARE(ambiguous.error(), QStringLiteral("ls.json: 2 tasks have annotations; choose one by its index: 0 (a.mp4), 1 (b.mp4)"));
-        auto annotators = parseLabelStudio(two, QStringLiteral("ls.json"), LabelStudioChoice{1, -1});
+        auto annotators = parseLabelStudio(two, QStringLiteral("ls.json"), LabelStudioChoice{1, -1, {}});
         QVERIFY(!annotators);
         QVERIFY2(annotators.error().startsWith(QStringLiteral("ls.json: [1] has 2 annotations; choose one by its index: 0 (id 7, by 2)")),
                  qPrintable(annotators.error()));
-        QVERIFY(parseLabelStudio(two, QStringLiteral("ls.json"), LabelStudioChoice{1, 1}));
+        QVERIFY(parseLabelStudio(two, QStringLiteral("ls.json"), LabelStudioChoice{1, 1, {}}));
+        // A project export: the task whose video is the stream's is meant.
+        auto byVideo = parseLabelStudio(two, QStringLiteral("ls.json"), LabelStudioChoice{-1, 0, {QStringLiteral("a.mp4"), QStringLiteral("s_a")}});
+        QVERIFY2(byVideo, qPrintable(byVideo.error()));
+        QVERIFY(!parseLabelStudio(two, QStringLiteral("ls.json"), LabelStudioChoice{-1, 0, {QStringLiteral("c.mp4")}}));
     }
 
     void labelStudioErrorsNameThePath_data()

@@ -466,8 +466,10 @@ Expected<AnnotationEditor *> MainWindow::editorFor(const QString &stream)
     // Only the label file can be started over: a broken annotation document is the user's work.
     if (!editor && ref.isValid() && !m_dataset.stream(ref).labels.isEmpty() && !QFileInfo::exists(m_dataset.annotationPath(ref))) {
         editor = offerFreshStart(stream, editor.error());
-        if (editor)
+        if (editor) {
             m_undoGroup->addStack((*editor)->undoStack());
+            offerRecovery(*editor); // an autosave of the work started over before a crash
+        }
         return editor;
     }
     if (editor && !wasOpen) {
@@ -709,12 +711,17 @@ void MainWindow::refreshStatus(const QString &stream)
 void MainWindow::closeEvent(QCloseEvent *event)
 {
     // Both questions first; jobs are cancelled only once the window really closes.
-    if (!askAboutRunningJobs() || !askToKeepChanges(tr("Quit"))) {
+    // While either question is open, what a finishing job wants to ask waits for the answers.
+    m_askingToQuit = true;
+    const bool quit = askAboutRunningJobs() && askToKeepChanges(tr("Quit"));
+    m_askingToQuit = false;
+    if (!quit) {
         event->ignore();
         askDeferredQuestions(); // staying: what finished while we asked
         return;
     }
-    m_deferredQuestions.clear(); // quitting: nothing more to ask
+    m_deferredQuestions.clear(); // quitting: nothing more to ask, nothing more to start
+    m_closing = true;
     cancelJobsAndWait();
     QSettings store;
     m_settings.save(store);

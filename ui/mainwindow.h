@@ -269,7 +269,8 @@ private:
     bool m_loop = false;
     Prompt m_prompt;
     Choice m_choose;
-    bool m_askingToQuit = false;                          // the "jobs are running" question is open
+    bool m_askingToQuit = false;                          // a question of closing the window is open
+    bool m_closing = false;                               // the window closes: no new job, no question
     std::vector<std::function<void()>> m_deferredQuestions; // questions that came up meanwhile
     WorkbenchSettings m_settings;
     QString m_bundle;

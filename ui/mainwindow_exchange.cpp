@@ -91,10 +91,11 @@ StreamTracks MainWindow::currentStreamTracks() const
         if (!overlay->suggestions.empty())
             tracks.noteTiers.push_back(suggestionTrack(overlay->suggestions, m_dataset.vocabulary));
     }
+    const int frames = e->document().frameCount;
     if (auto truth = truthMistakes(m_dataset, ref.demo); truth && !truth->empty())
-        tracks.noteTiers.push_back(mistakeTrack(QStringLiteral("mistakes"), *truth, m_dataset.stream(ref).frameOffset));
+        tracks.noteTiers.push_back(mistakeTrack(QStringLiteral("mistakes"), *truth, m_dataset.stream(ref).frameOffset, frames));
     if (const auto found = m_mistakes.constFind(m_stream); found != m_mistakes.constEnd() && !found->empty())
-        tracks.noteTiers.push_back(mistakeTrack(QStringLiteral("mistakes detected"), *found, 0));
+        tracks.noteTiers.push_back(mistakeTrack(QStringLiteral("mistakes detected"), *found, 0, frames));
     return tracks;
 }
 
@@ -136,6 +137,7 @@ bool MainWindow::importAnnotation(const QString &path, const QString &tier, QStr
         return fail(tr("%1: unknown format; the file name must end in .eaf (ELAN), .csv or .json (Label Studio)").arg(path));
     TrackReadOptions read;
     read.tier = tier;
+    read.choice.media = {QFileInfo(m_dataset.stream(ref).video).fileName(), m_stream};
     auto track = readTrackFile(path, *format, m_dataset.stream(ref).fps, read);
     if (!track)
         return fail(track.error());

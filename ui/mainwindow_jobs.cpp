@@ -229,6 +229,8 @@ Job *MainWindow::startTraining(const QStringList &arguments, const QString &outB
                 if (m_prompt(tr("Fine-tuning finished"), text, QMessageBox::Yes | QMessageBox::No) == QMessageBox::Yes)
                     setModelBundle(bundle);
             };
+            if (m_closing)
+                return;
             if (m_askingToQuit)
                 m_deferredQuestions.push_back(ask);
             else
@@ -239,6 +241,8 @@ Job *MainWindow::startTraining(const QStringList &arguments, const QString &outB
         if (!ok)
             return;
         const QString bundle = job->outBundle();
+        if (m_closing)
+            return; // the window is closing: nothing new starts
         if (calibrate.isEmpty()) {
             offer(bundle, tr("%1 is trained (not calibrated: no prediction sets). Use it for inference now?").arg(QDir::toNativeSeparators(bundle)));
             return;
@@ -317,12 +321,10 @@ bool MainWindow::askAboutRunningJobs()
     QStringList titles;
     for (Job *j : running)
         titles << j->title();
-    m_askingToQuit = true;
     const auto answer = m_prompt(tr("Jobs are running"),
                                  tr("%1 still running or queued:\n%2\n\nCancel them and quit? (A cancelled training run keeps its last epoch.)")
                                      .arg(running.size()).arg(titles.join(QLatin1Char('\n'))),
                                  QMessageBox::Yes | QMessageBox::No);
-    m_askingToQuit = false;
     return answer == QMessageBox::Yes;
 }
 

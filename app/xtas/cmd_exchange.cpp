@@ -201,6 +201,7 @@ int runImportTrack(const QStringList &args)
     TrackReadOptions readOptions;
     readOptions.tier = parser.value(QStringLiteral("tier"));
     readOptions.choice = choice;
+    readOptions.choice.media = {QFileInfo(info.video).fileName(), info.name}; // the task of this stream in a project export
     auto track = readTrackFile(request.fileName, *trackFormatNamed(format), info.fps, readOptions);
     if (!track)
         return failed(cmd, track.error());

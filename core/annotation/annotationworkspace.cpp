@@ -117,8 +117,11 @@ Expected<AnnotationEditor *> AnnotationWorkspace::startEditor(const QString &str
     if (!m_dataset.find(stream).isValid())
         return makeError(tr("%1: no stream named %2").arg(m_dataset.root, stream));
     AnnotationEditor *e = adopt(stream, AnnotationDocument::empty(stream, doc.frameCount));
-    if (auto replaced = e->replace(doc, what); !replaced)
+    if (auto replaced = e->replace(doc, what); !replaced) {
+        m_editors.erase(stream); // no half-opened editor left behind
+        delete e;
         return makeError(replaced.error());
+    }
     return e;
 }
 

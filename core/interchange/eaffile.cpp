@@ -8,6 +8,7 @@
 #include <QXmlStreamWriter>
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -39,6 +40,22 @@ QString mimeTypeOf(const QString &url)
 
 } // namespace
 
+namespace {
+
+// XML 1.0 has no place for control characters other than tab and line breaks; a label or a
+// mistake's text with one would make the file unreadable.
+QString xmlText(const QString &text)
+{
+    QString out;
+    out.reserve(text.size());
+    for (const QChar c : text)
+        if (c.unicode() >= 0x20 || c == QLatin1Char('\t') || c == QLatin1Char('\n') || c == QLatin1Char('\r'))
+            out.append(c);
+    return out;
+}
+
+} // namespace
+
 QByteArray writeEaf(const EafExport &eaf)
 {
     // One time slot per distinct time, numbered in time order as ELAN does.
@@ -62,7 +79,7 @@ QByteArray writeEaf(const EafExport &eaf)
     w.setAutoFormattingIndent(4);
     w.writeStartDocument();
     w.writeStartElement(QStringLiteral("ANNOTATION_DOCUMENT"));
-    w.writeAttribute(QStringLiteral("AUTHOR"), eaf.author);
+    w.writeAttribute(QStringLiteral("AUTHOR"), xmlText(eaf.author));
     w.writeAttribute(QStringLiteral("DATE"), eaf.date.toUTC().toString(Qt::ISODate));
     w.writeAttribute(QStringLiteral("FORMAT"), QStringLiteral("3.0"));
     w.writeAttribute(QStringLiteral("VERSION"), QStringLiteral("3.0"));
@@ -75,10 +92,10 @@ QByteArray writeEaf(const EafExport &eaf)
     w.writeAttribute(QStringLiteral("TIME_UNITS"), QStringLiteral("milliseconds"));
     if (!eaf.mediaUrl.isEmpty()) {
         w.writeEmptyElement(QStringLiteral("MEDIA_DESCRIPTOR"));
-        w.writeAttribute(QStringLiteral("MEDIA_URL"), eaf.mediaUrl);
+        w.writeAttribute(QStringLiteral("MEDIA_URL"), xmlText(eaf.mediaUrl));
         w.writeAttribute(QStringLiteral("MIME_TYPE"), mimeTypeOf(eaf.mediaUrl));
         if (!eaf.relativeMediaUrl.isEmpty())
-            w.writeAttribute(QStringLiteral("RELATIVE_MEDIA_URL"), eaf.relativeMediaUrl);
+            w.writeAttribute(QStringLiteral("RELATIVE_MEDIA_URL"), xmlText(eaf.relativeMediaUrl));
     }
     // The fps the milliseconds were computed with, so a reader can map them back to frames.
     w.writeStartElement(QStringLiteral("PROPERTY"));
@@ -99,7 +116,7 @@ QByteArray writeEaf(const EafExport &eaf)
     const auto writeTier = [&](const LabelTrack &tier, const QString &type, bool classes) {
         w.writeStartElement(QStringLiteral("TIER"));
         w.writeAttribute(QStringLiteral("LINGUISTIC_TYPE_REF"), type);
-        w.writeAttribute(QStringLiteral("TIER_ID"), tier.name);
+        w.writeAttribute(QStringLiteral("TIER_ID"), xmlText(tier.name));
         for (const TrackSpan &s : tier.spans) {
             w.writeStartElement(QStringLiteral("ANNOTATION"));
             w.writeStartElement(QStringLiteral("ALIGNABLE_ANNOTATION"));
@@ -108,7 +125,7 @@ QByteArray writeEaf(const EafExport &eaf)
             w.writeAttribute(QStringLiteral("TIME_SLOT_REF2"), slotOf.at(frameToMs(s.end, eaf.fps)));
             if (classes && eaf.vocabulary.contains(s.label))
                 w.writeAttribute(QStringLiteral("CVE_REF"), QStringLiteral("cve_%1").arg(eaf.vocabulary.id(s.label)));
-            w.writeTextElement(QStringLiteral("ANNOTATION_VALUE"), s.label);
+            w.writeTextElement(QStringLiteral("ANNOTATION_VALUE"), xmlText(s.label));
             w.writeEndElement();
             w.writeEndElement();
         }
@@ -143,9 +160,9 @@ QByteArray writeEaf(const EafExport &eaf)
         w.writeStartElement(QStringLiteral("CV_ENTRY_ML"));
         w.writeAttribute(QStringLiteral("CVE_ID"), QStringLiteral("cve_%1").arg(c));
         w.writeStartElement(QStringLiteral("CVE_VALUE"));
-        w.writeAttribute(QStringLiteral("DESCRIPTION"), eaf.vocabulary.displayName(c));
+        w.writeAttribute(QStringLiteral("DESCRIPTION"), xmlText(eaf.vocabulary.displayName(c)));
         w.writeAttribute(QStringLiteral("LANG_REF"), kLanguage);
-        w.writeCharacters(eaf.vocabulary.name(c));
+        w.writeCharacters(xmlText(eaf.vocabulary.name(c)));
         w.writeEndElement();
         w.writeEndElement();
     }
@@ -264,8 +281,9 @@ Expected<LabelTrack> eafTierTrack(const std::vector<EafTier> &tiers, const QStri
             return makeError(QStringLiteral("%1: tier \"%2\" holds reference annotations without times of its own; import the tier it depends on")
                                  .arg(fileName, tierId));
         LabelTrack track{tierId, {}};
+        const auto frameAt = [&fps](qint64 ms) { return int(std::min<qint64>(msToFrame(ms, fps), std::numeric_limits<int>::max())); };
         for (const EafAnnotation &a : t.annotations)
-            track.spans.push_back({int(msToFrame(a.startMs, fps)), int(msToFrame(a.endMs, fps)), a.value,
+            track.spans.push_back({frameAt(a.startMs), frameAt(a.endMs), a.value,
                                    QStringLiteral("annotation %1 (%2-%3 ms)").arg(a.id).arg(a.startMs).arg(a.endMs)});
         return track;
     }

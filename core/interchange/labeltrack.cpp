@@ -2,12 +2,21 @@
 
 #include <QStringList>
 
+#include <limits>
+
 namespace xtas {
 
 namespace {
 
-// round(a / b) for a >= 0, b > 0, halves up.
-qint64 roundedQuotient(qint64 a, qint64 b) { return (2 * a + b) / (2 * b); }
+// 128 bits: frame x 1000 x den overflows 64 bits for a large denominator (GCC and clang have it).
+__extension__ using Wide = __int128;
+
+// round(a / b) for a >= 0, b > 0, halves up, saturated to qint64.
+qint64 roundedQuotient(Wide a, Wide b)
+{
+    const Wide q = (2 * a + b) / (2 * b);
+    return q > Wide(std::numeric_limits<qint64>::max()) ? std::numeric_limits<qint64>::max() : qint64(q);
+}
 
 } // namespace
 
@@ -15,14 +24,14 @@ qint64 frameToMs(qint64 frame, const Rational &fps)
 {
     if (fps.num <= 0 || fps.den <= 0 || frame <= 0)
         return 0;
-    return roundedQuotient(frame * 1000 * fps.den, fps.num);
+    return roundedQuotient(Wide(frame) * 1000 * fps.den, fps.num);
 }
 
 qint64 msToFrame(qint64 ms, const Rational &fps)
 {
     if (fps.num <= 0 || fps.den <= 0 || ms <= 0)
         return 0;
-    return roundedQuotient(ms * fps.num, 1000 * fps.den);
+    return roundedQuotient(Wide(ms) * fps.num, Wide(1000) * fps.den);
 }
 
 LabelTrack trackFromLabels(const QString &name, const FrameLabels &labels, const Vocabulary &vocabulary)
@@ -55,16 +64,22 @@ Expected<AnnotationDocument> documentFromTrack(const LabelTrack &track, const QS
     const auto place = [&](const TrackSpan &s) {
         return s.where.isEmpty() ? fileName : QStringLiteral("%1, %2").arg(fileName, s.where);
     };
-    QStringList unknown;
+    QStringList unknown, shown;
     for (const TrackSpan &s : track.spans)
-        if (!vocabulary.contains(s.label) && !unknown.contains(s.label))
+        if (!vocabulary.contains(s.label) && !unknown.contains(s.label)) {
             unknown.append(s.label);
-    if (!unknown.isEmpty()) {
-        for (QString &u : unknown)
-            u = QStringLiteral("\"%1\"").arg(u);
+            shown.append(s.where.isEmpty() ? QStringLiteral("\"%1\"").arg(s.label) : QStringLiteral("\"%1\" (first at %2)").arg(s.label, s.where));
+        }
+    if (!unknown.isEmpty())
         return makeError(QStringLiteral("%1: tier \"%2\" has labels that are not classes of the dataset: %3")
-                             .arg(fileName, track.name, unknown.join(QStringLiteral(", "))));
-    }
+                             .arg(fileName, track.name, shown.join(QStringLiteral(", "))));
+    // Nothing to import is a wrong file (another export format, a header alone), not an
+    // annotation that leaves every frame unlabelled.
+    bool anySpan = false;
+    for (const TrackSpan &s : track.spans)
+        anySpan = anySpan || s.end > s.start;
+    if (!anySpan)
+        return makeError(QStringLiteral("%1: tier \"%2\" holds no labelled span to import").arg(fileName, track.name));
 
     TrackImportReport counts;
     AnnotationDocument doc;

@@ -3,9 +3,11 @@
 #include "common/textio.h"
 #include "data/segmentcsvimport.h"
 
+#include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QUrl>
 
 #include <algorithm>
 #include <cmath>
@@ -167,6 +169,22 @@ Expected<LabelTrack> parseLabelStudio(const QByteArray &json, const QString &fil
         int pick = choice.task;
         if (pick >= tasks.size())
             return makeError(QStringLiteral("%1: the file has %2 tasks; there is no task %3").arg(fileName).arg(tasks.size()).arg(pick));
+        if (pick < 0 && withResults.size() > 1 && !choice.media.isEmpty()) {
+            std::vector<int> named;
+            for (int i : withResults) {
+                const QJsonObject data = tasks[i].toObject().value(QStringLiteral("data")).toObject();
+                bool names = false;
+                for (auto it = data.begin(); it != data.end() && !names; ++it) {
+                    const QFileInfo media(QUrl(it.value().toString()).path());
+                    for (const QString &m : choice.media)
+                        names = names || (!m.isEmpty() && (media.fileName() == m || media.completeBaseName() == m));
+                }
+                if (names)
+                    named.push_back(i);
+            }
+            if (named.size() == 1)
+                pick = named.front();
+        }
         if (pick < 0) {
             if (withResults.size() != 1) {
                 QStringList names;

@@ -12,6 +12,7 @@
 
 #include <QByteArray>
 #include <QString>
+#include <QStringList>
 
 namespace xtas {
 
@@ -27,8 +28,10 @@ QByteArray writeLabelStudioTasks(const LabelTrack &track, const QString &videoUr
                                  const QString &toName = QStringLiteral("video"));
 
 struct LabelStudioChoice {
-    int task = -1;       // index into the exported tasks; -1: the only one with results
+    int task = -1;       // index into the exported tasks; -1: the only one with results, else the one `media` names
     int annotation = -1; // index into the task's annotations; -1: the only one not cancelled
+    QStringList media;   // names the stream goes by (its video's file name, its own name): a project
+                         // export holds a task per video, and the one whose data names the stream is meant
 };
 
 // The TimelineLabels results of one annotation of one task. The file may be Label Studio's export

@@ -143,11 +143,15 @@ LabelTrack suggestionTrack(const std::vector<VlmSuggestionView> &suggestions, co
     return track;
 }
 
-LabelTrack mistakeTrack(const QString &name, const std::vector<Mistake> &mistakes, int frameOffset)
+LabelTrack mistakeTrack(const QString &name, const std::vector<Mistake> &mistakes, int frameOffset, int frames)
 {
     LabelTrack track{name, {}};
-    for (const Mistake &m : mistakes)
-        track.spans.push_back({m.start - frameOffset, m.end - frameOffset, mistakeText(m), QString()});
+    for (const Mistake &m : mistakes) {
+        const int start = std::clamp(m.start - frameOffset, 0, frames), end = std::clamp(m.end - frameOffset, 0, frames);
+        if (end > start)
+            track.spans.push_back({start, end, mistakeText(m), QString()});
+    }
+    std::sort(track.spans.begin(), track.spans.end(), [](const TrackSpan &a, const TrackSpan &b) { return a.start < b.start; });
     return track;
 }
 
@@ -213,13 +217,16 @@ Expected<StreamTracks> collectStreamTracks(const Dataset &dataset, StreamRef ref
             auto mistakes = truthMistakes(dataset, ref.demo);
             if (!mistakes)
                 return makeError(mistakes.error());
-            out.noteTiers.push_back(mistakeTrack(QStringLiteral("mistakes"), *mistakes, info.frameOffset));
+            auto frames = streamFrameCount(dataset, ref);
+            if (!frames)
+                return makeError(frames.error());
+            out.noteTiers.push_back(mistakeTrack(QStringLiteral("mistakes"), *mistakes, info.frameOffset, *frames));
             const QString detected = predDir.isEmpty() ? QString() : QDir(predDir).filePath(info.name + QStringLiteral(".mistakes.json"));
             if (!detected.isEmpty() && QFileInfo::exists(detected)) {
                 auto found = readMistakesFile(detected);
                 if (!found)
                     return makeError(found.error());
-                out.noteTiers.push_back(mistakeTrack(QStringLiteral("mistakes detected"), *found, 0));
+                out.noteTiers.push_back(mistakeTrack(QStringLiteral("mistakes detected"), *found, 0, *frames));
             }
         }
     }

@@ -32,9 +32,10 @@ struct StreamTracks {
 };
 
 // The free-text tracks: "label", "label (accepted)" or "(no answer)" per suggestion; "type: step"
-// per mistake, moved by -`frameOffset` (truth counts demonstration frames).
+// per mistake, moved by -`frameOffset` (truth counts demonstration frames) and cut to the
+// stream's `frames` (a mistake of the demonstration before this view starts is not on it).
 LabelTrack suggestionTrack(const std::vector<VlmSuggestionView> &suggestions, const Vocabulary &vocabulary);
-LabelTrack mistakeTrack(const QString &name, const std::vector<Mistake> &mistakes, int frameOffset);
+LabelTrack mistakeTrack(const QString &name, const std::vector<Mistake> &mistakes, int frameOffset, int frames);
 
 // `kinds` from exportTrackKinds():
 // - gt: the stream's annotation document when one is saved, else its groundTruth file;
