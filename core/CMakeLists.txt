@@ -3,6 +3,7 @@ add_library(xtas_core STATIC
   common/expected.h
   common/atomicfile.h common/atomicfile.cpp
   common/textio.h common/textio.cpp
+  common/jsonnumber.h
   common/chart.h common/chart.cpp
   data/vocabulary.h data/vocabulary.cpp
   data/segments.h data/segments.cpp

@@ -154,6 +154,23 @@ private Q_SLOTS:
         QCOMPARE(back->qClass, th.qClass);
         QCOMPARE(back->qGlobal, th.qGlobal);
         QCOMPARE(back->alpha.toString(), QStringLiteral("0.25"));
+        QCOMPARE(back->classCounts, th.classCounts);
+        // Counts that are no counts are refused (8.9e39 was undefined behaviour on the cast: a
+        // finding of fuzz_model_json).
+        for (const QJsonValue &bad : {QJsonValue(8.93e39), QJsonValue(-3), QJsonValue(2.5), QJsonValue(QStringLiteral("7"))}) {
+            QJsonObject o = th.toJson();
+            QJsonObject classwise = o.value(QStringLiteral("classwise")).toObject();
+            QJsonArray counts = classwise.value(QStringLiteral("counts")).toArray();
+            counts[1] = bad;
+            classwise.insert(QStringLiteral("counts"), counts);
+            o.insert(QStringLiteral("classwise"), classwise);
+            auto refused = ConformalThresholds::fromJson(o, 4, QStringLiteral("model.json"));
+            QVERIFY(!refused.ok());
+            QCOMPARE(refused.error(), QStringLiteral("model.json: classwise.counts[1] is not a frame count"));
+            o = th.toJson();
+            o.insert(QStringLiteral("calibration_frames"), bad);
+            QVERIFY(!ConformalThresholds::fromJson(o, 4, QStringLiteral("model.json")).ok());
+        }
     }
 
     void setsAndEmptySets()

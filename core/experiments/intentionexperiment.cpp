@@ -2,6 +2,7 @@
 
 #include "common/atomicfile.h"
 #include "common/chart.h"
+#include "common/jsonnumber.h"
 #include "common/textio.h"
 #include "data/dataset.h"
 #include "eval/seedstats.h"
@@ -70,7 +71,7 @@ SegmentationScores scoresFromJson(const QJsonObject &o)
     s.edit = o.value(QStringLiteral("edit")).toDouble();
     s.f1 = {o.value(QStringLiteral("f1_10")).toDouble(), o.value(QStringLiteral("f1_25")).toDouble(), o.value(QStringLiteral("f1_50")).toDouble()};
     s.videos = o.value(QStringLiteral("videos")).toInt();
-    s.frames = qint64(o.value(QStringLiteral("frames")).toDouble());
+    (void)jsonCount(o.value(QStringLiteral("frames")), &s.frames); // 0 unless a count
     return s;
 }
 

@@ -1,6 +1,7 @@
 #include "ml/modelbundle.h"
 
 #include "common/atomicfile.h"
+#include "common/jsonnumber.h"
 #include "common/textio.h"
 #include "uncertainty/conformal.h"
 
@@ -105,7 +106,8 @@ Expected<ModelBundle> ModelBundle::fromJson(const QJsonObject &o, const QString 
     if (b.vocabulary.size() != b.config.classes)
         return makeError(QStringLiteral("%1: the vocabulary has %2 names but the model %3 classes")
                              .arg(where).arg(b.vocabulary.size()).arg(b.config.classes));
-    b.parameters = qint64(o.value(QStringLiteral("parameters")).toDouble());
+    if (o.contains(QStringLiteral("parameters")) && !jsonCount(o.value(QStringLiteral("parameters")), &b.parameters))
+        return makeError(QStringLiteral("%1: parameters is not a count").arg(where));
     const QJsonObject r = o.value(QStringLiteral("recipe")).toObject();
     b.recipe.epochs = r.value(QStringLiteral("epochs")).toInt(b.recipe.epochs);
     b.recipe.learningRate = r.value(QStringLiteral("lr")).toDouble(b.recipe.learningRate);

@@ -1,5 +1,7 @@
 #include "uncertainty/conformal.h"
 
+#include "common/jsonnumber.h"
+
 #include <QJsonArray>
 
 #include <algorithm>
@@ -255,6 +257,20 @@ QJsonObject ConformalThresholds::toJson() const
                                                        {QStringLiteral("kappa"), kappa}, {QStringLiteral("counts"), counts}}}};
 }
 
+namespace {
+
+// Absent in bundles of older versions: unknown (0), as before.
+bool countOrAbsent(const QJsonValue &v, qint64 *out)
+{
+    if (v.isUndefined()) {
+        *out = 0;
+        return true;
+    }
+    return jsonCount(v, out);
+}
+
+} // namespace
+
 Expected<ConformalThresholds> ConformalThresholds::fromJson(const QJsonObject &o, int classes, const QString &where)
 {
     ConformalThresholds t;
@@ -264,7 +280,8 @@ Expected<ConformalThresholds> ConformalThresholds::fromJson(const QJsonObject &o
     t.alpha = *alpha;
     if (!parseScoreKind(o.value(QStringLiteral("score")).toString(QStringLiteral("lac")), &t.score.kind))
         return makeError(QStringLiteral("%1: unknown conformal score").arg(where));
-    t.calibrationFrames = qint64(o.value(QStringLiteral("calibration_frames")).toDouble());
+    if (!countOrAbsent(o.value(QStringLiteral("calibration_frames")), &t.calibrationFrames))
+        return makeError(QStringLiteral("%1: calibration_frames is not a frame count").arg(where));
     t.qGlobal = o.value(QStringLiteral("global")).toObject().value(QStringLiteral("q")).toDouble(-1);
     const QJsonObject cw = o.value(QStringLiteral("classwise")).toObject();
     const QJsonArray q = cw.value(QStringLiteral("q")).toArray(), raw = cw.value(QStringLiteral("q_raw")).toArray(),
@@ -274,7 +291,10 @@ Expected<ConformalThresholds> ConformalThresholds::fromJson(const QJsonObject &o
     for (int c = 0; c < classes; ++c) {
         t.qClass.push_back(q[c].toDouble());
         t.qClassRaw.push_back(raw[c].toDouble());
-        t.classCounts.push_back(qint64(counts[c].toDouble()));
+        qint64 count = 0;
+        if (!countOrAbsent(counts[c], &count))
+            return makeError(QStringLiteral("%1: classwise.counts[%2] is not a frame count").arg(where).arg(c));
+        t.classCounts.push_back(count);
     }
     t.kappa = cw.value(QStringLiteral("kappa")).toDouble();
     return t;
