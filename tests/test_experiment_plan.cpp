@@ -45,11 +45,7 @@ private Q_SLOTS:
     {
         QVERIFY(m_dir.isValid());
         m_data = path(QStringLiteral("ds"));
-        const Run r = runXtas({QStringLiteral("synth"), QStringLiteral("--out"), m_data, QStringLiteral("--no-video"), QStringLiteral("--hand-train"),
-                               QStringLiteral("3"), QStringLiteral("--hand-val"), QStringLiteral("2"), QStringLiteral("--robot-train"), QStringLiteral("2"),
-                               QStringLiteral("--robot-val"), QStringLiteral("2"), QStringLiteral("--robot-test"), QStringLiteral("2"),
-                               QStringLiteral("--robot-cal"), QStringLiteral("2"), QStringLiteral("--feature-dim"), QStringLiteral("16"),
-                               QStringLiteral("--length-scale"), QStringLiteral("0.3")});
+        const Run r = xtas::test::synthTinyStudyDataset(m_data);
         QVERIFY2(r.code == 0, qPrintable(r.err));
     }
 

@@ -94,6 +94,17 @@ inline Run runXtas(const QStringList &args)
             QString::fromUtf8(p.readAllStandardError())};
 }
 
+// The small synthetic dataset the experiment tests run on (16-d features, short streams, every
+// split of the study): `xtas synth` into `out`.
+inline Run synthTinyStudyDataset(const QString &out)
+{
+    return runXtas({QStringLiteral("synth"), QStringLiteral("--out"), out, QStringLiteral("--no-video"), QStringLiteral("--hand-train"),
+                    QStringLiteral("3"), QStringLiteral("--hand-val"), QStringLiteral("2"), QStringLiteral("--robot-train"), QStringLiteral("2"),
+                    QStringLiteral("--robot-val"), QStringLiteral("2"), QStringLiteral("--robot-test"), QStringLiteral("2"),
+                    QStringLiteral("--robot-cal"), QStringLiteral("2"), QStringLiteral("--feature-dim"), QStringLiteral("16"),
+                    QStringLiteral("--length-scale"), QStringLiteral("0.3")});
+}
+
 } // namespace xtas::test
 
 #define XTAS_REQUIRE_GTEA(dir)                                                                      \
