@@ -91,6 +91,8 @@ add_library(xtas_ml STATIC
   ml/intentinference.h ml/intentinference.cpp
   ml/bundlecalibration.h ml/bundlecalibration.cpp
   ml/segmentationnet.h ml/segmentationnet.cpp
+  ml/asformernet.h ml/asformernet.cpp
+  ml/bilstmnet.h ml/bilstmnet.cpp
   ml/segmentationloss.h ml/segmentationloss.cpp
   ml/torchutil.h ml/torchutil.cpp
   ml/modelprobe.h ml/modelprobe.cpp

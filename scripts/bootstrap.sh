@@ -18,7 +18,7 @@ packages=(
   qt6-tools-dev qt6-tools-dev-tools qt6-l10n-tools qt6-translations-l10n
   libopencv-dev libeigen3-dev libbenchmark-dev
   libtorch-dev libopenblas0-openmp
-  python3 python3-numpy python3-yaml fonts-dejavu-core fonts-wqy-microhei
+  python3 python3-numpy python3-torch python3-yaml fonts-dejavu-core fonts-wqy-microhei
   slurmctld slurmd slurm-client munge
   libxml2-utils
   clang libclang-rt-14-dev

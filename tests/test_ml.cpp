@@ -15,6 +15,7 @@ using xtas::test::readFile;
 
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -27,7 +28,7 @@ namespace {
 ModelConfig tiny(const QString &arch = QStringLiteral("mstcnpp"))
 {
     ModelConfig c = ModelConfig::defaults(arch);
-    c.stages = arch == QLatin1String("tcn") ? 1 : 2;
+    c.stages = arch == QLatin1String("tcn") || arch == QLatin1String("bilstm") ? 1 : 2;
     c.layersPG = 4;
     c.layersR = 3;
     c.featureMaps = 16;
@@ -78,6 +79,16 @@ TrainingSet smallSet(int videos, std::uint64_t seed, int classes = 5)
     return set;
 }
 
+bool havePythonTorch()
+{
+    static const bool have = [] {
+        QProcess p;
+        p.start(QStringLiteral("/usr/bin/python3"), {QStringLiteral("-c"), QStringLiteral("import torch")});
+        return p.waitForFinished(120000) && p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0;
+    }();
+    return have;
+}
+
 Vocabulary fiveClasses() { return Vocabulary({QStringLiteral("a"), QStringLiteral("b"), QStringLiteral("c"), QStringLiteral("d"), QStringLiteral("e")}); }
 
 } // namespace
@@ -93,6 +104,8 @@ private Q_SLOTS:
         QTest::newRow("mstcnpp") << QStringLiteral("mstcnpp");
         QTest::newRow("mstcn") << QStringLiteral("mstcn");
         QTest::newRow("tcn") << QStringLiteral("tcn");
+        QTest::newRow("asformer") << QStringLiteral("asformer");
+        QTest::newRow("bilstm") << QStringLiteral("bilstm");
     }
     void parameterCountsAndShapes()
     {
@@ -121,9 +134,118 @@ private Q_SLOTS:
         QVERIFY(!ModelConfig{QStringLiteral("lstm")}.check().isEmpty());
     }
 
+    // Table 1's models at 192-d input and 22 classes, counted from the shapes and instantiated.
+    void baselineParameterCounts_data()
+    {
+        QTest::addColumn<QString>("arch");
+        QTest::addColumn<int>("layers");
+        QTest::addColumn<int>("featureDim");
+        QTest::addColumn<int>("classes");
+        QTest::addColumn<qint64>("parameters");
+        QTest::newRow("asformer") << QStringLiteral("asformer") << 10 << 192 << 22 << qint64(1017048);
+        // The release's own count for its GTEA setting (2048-d I3D features, 11 classes).
+        QTest::newRow("asformer gtea") << QStringLiteral("asformer") << 10 << 2048 << 11 << qint64(1130860);
+        QTest::newRow("mstcnpp 10") << QStringLiteral("mstcnpp") << 10 << 192 << 22 << qint64(847448);
+        QTest::newRow("mstcnpp 12") << QStringLiteral("mstcnpp") << 12 << 192 << 22 << qint64(1012440);
+        QTest::newRow("mstcnpp 14") << QStringLiteral("mstcnpp") << 14 << 192 << 22 << qint64(1177432);
+        // 2 x 2 directions x (4 x 256 x (in + 256) + 8 x 256) + the 512 -> 22 classifier.
+        QTest::newRow("bilstm") << QStringLiteral("bilstm") << 2 << 192 << 22 << qint64(2509846);
+    }
+    void baselineParameterCounts()
+    {
+        QFETCH(QString, arch);
+        QFETCH(int, layers);
+        QFETCH(int, featureDim);
+        QFETCH(int, classes);
+        QFETCH(qint64, parameters);
+        ModelConfig c = ModelConfig::defaults(arch);
+        c.layersPG = c.layersR = layers;
+        c.featureDim = featureDim;
+        c.classes = classes;
+        QVERIFY2(c.check().isEmpty(), qPrintable(c.check()));
+        QCOMPARE(c.parameterCount(), parameters);
+        QCOMPARE(probe::instantiatedParameters(c), parameters);
+    }
+
+    void baselineConfigurations()
+    {
+        const ModelConfig a = ModelConfig::defaults(QStringLiteral("asformer"));
+        QCOMPARE(a.stages, 4); // encoder + 3 decoders
+        QCOMPARE(a.featureMaps, 64);
+        QCOMPARE(a.channelMasking, 0.3);
+        QCOMPARE(a.dropout, 0.5);
+        const ModelConfig b = ModelConfig::defaults(QStringLiteral("bilstm"));
+        QCOMPARE(b.stages, 1);
+        QCOMPARE(b.layersPG, 2);
+        QCOMPARE(b.featureMaps, 256);
+        // Neither can be causal, and a BiLSTM has one stage.
+        for (ModelConfig c : {a, b}) {
+            c.causal = true;
+            QVERIFY2(c.check().contains(QStringLiteral("cannot be causal")), qPrintable(c.check()));
+        }
+        ModelConfig two = b;
+        two.stages = 2;
+        QVERIFY(!two.check().isEmpty());
+        ModelConfig deep = a;
+        deep.layersPG = 13;
+        QVERIFY2(deep.check().contains(QStringLiteral("1-12")), qPrintable(deep.check()));
+        // The channel masking rate survives model.json; older bundles without it mask nothing.
+        auto back = ModelConfig::fromJson(a.toJson(), QStringLiteral("m"));
+        QVERIFY(back.ok());
+        QCOMPARE(back->channelMasking, 0.3);
+        QJsonObject old = ModelConfig::defaults(QStringLiteral("mstcnpp")).toJson();
+        old.remove(QStringLiteral("channel_masking"));
+        QCOMPARE(ModelConfig::fromJson(old, QStringLiteral("m"))->channelMasking, 0.0);
+        old.insert(QStringLiteral("channel_masking"), QStringLiteral("lots"));
+        QVERIFY(!ModelConfig::fromJson(old, QStringLiteral("m")).ok());
+    }
+
+    // The C++ ASFormer and BiLSTM against independent PyTorch forward passes
+    // (tests/reference_baselines.py) with the same weights: the paper's ASFormer on 300 frames
+    // (blocks of 1 to 512 frames, the last block partial), a small one, and the BiLSTM.
+    void baselinesEqualPyTorch_data()
+    {
+        QTest::addColumn<QString>("arch");
+        QTest::addColumn<bool>("paper");
+        QTest::addColumn<int>("frames");
+        QTest::newRow("asformer paper") << QStringLiteral("asformer") << true << 300;
+        QTest::newRow("asformer tiny") << QStringLiteral("asformer") << false << 45;
+        QTest::newRow("bilstm paper") << QStringLiteral("bilstm") << true << 120;
+        QTest::newRow("bilstm tiny") << QStringLiteral("bilstm") << false << 45;
+    }
+    void baselinesEqualPyTorch()
+    {
+        QFETCH(QString, arch);
+        QFETCH(bool, paper);
+        QFETCH(int, frames);
+        if (!havePythonTorch())
+            QSKIP("/usr/bin/python3 has no torch (apt install python3-torch): PyTorch cross-check skipped");
+        const ModelConfig c = paper ? ModelConfig::defaults(arch) : tiny(arch);
+        QTemporaryDir dir;
+        const QString file = dir.filePath(QStringLiteral("case.pt"));
+        QVERIFY(probe::saveReferenceCase(c, 5, randomFeatures(c.featureDim, frames, 8), file));
+        QProcess py;
+        py.start(QStringLiteral("/usr/bin/python3"), {QStringLiteral(XTAS_SOURCE_DIR "/tests/reference_baselines.py"), file, arch});
+        QVERIFY(py.waitForFinished(300000));
+        const QString out = QString::fromUtf8(py.readAllStandardOutput()).trimmed();
+        QVERIFY2(py.exitCode() == 0, qPrintable(out + QString::fromUtf8(py.readAllStandardError())));
+        qInfo("%s", qPrintable(out));
+        const QStringList words = out.split(QLatin1Char(' '));
+        QCOMPARE(words.size(), 4);
+        QCOMPARE(words[1].toInt(), c.stages);
+        QVERIFY2(words[3].toDouble() < 1e-4, qPrintable(out));
+    }
+
+    void paddedBatchEqualsOneByOne_data()
+    {
+        QTest::addColumn<QString>("arch");
+        for (const QString &arch : ModelConfig::architectures())
+            QTest::newRow(qPrintable(arch)) << arch;
+    }
     void paddedBatchEqualsOneByOne()
     {
-        const ModelConfig c = tiny();
+        QFETCH(QString, arch);
+        const ModelConfig c = tiny(arch);
         const std::vector<FloatMatrix> x{randomFeatures(24, 50, 1), randomFeatures(24, 23, 2), randomFeatures(24, 7, 3)};
         const auto single = probe::lastStageLogits(c, 9, x, false);
         const auto batched = probe::lastStageLogits(c, 9, x, true);
@@ -288,6 +410,42 @@ private Q_SLOTS:
         auto other = trainModel(train, nullptr, Vocabulary({QStringLiteral("a"), QStringLiteral("b"), QStringLiteral("c"), QStringLiteral("d"), QStringLiteral("z")}), ft);
         QVERIFY(!other.ok());
         QVERIFY2(other.error().contains(QStringLiteral("vocabulary differs")), qPrintable(other.error()));
+    }
+
+    // The baselines go through training (padded batches of 2), the bundle and inference like the
+    // TCNs, and learn: the last epoch's loss is below the first's.
+    void baselinesTrainSaveAndPredict_data()
+    {
+        QTest::addColumn<QString>("arch");
+        QTest::newRow("asformer") << QStringLiteral("asformer");
+        QTest::newRow("bilstm") << QStringLiteral("bilstm");
+    }
+    void baselinesTrainSaveAndPredict()
+    {
+        QFETCH(QString, arch);
+        QTemporaryDir dir;
+        const TrainingSet train = smallSet(3, 21);
+        TrainOptions o;
+        o.config = tiny(arch);
+        o.recipe.epochs = 6;
+        o.recipe.warmupEpochs = 1;
+        o.recipe.batchSize = 2;
+        o.recipe.learningRate = 5e-3;
+        o.outDir = dir.filePath(arch);
+        auto b = trainModel(train, nullptr, fiveClasses(), o);
+        QVERIFY2(b.ok(), qPrintable(b.error()));
+        QVERIFY2(b->history.back().trainLoss < b->history.front().trainLoss,
+                 qPrintable(QStringLiteral("%1 -> %2").arg(b->history.front().trainLoss).arg(b->history.back().trainLoss)));
+        auto read = ModelBundle::read(o.outDir);
+        QVERIFY(read.ok());
+        QCOMPARE(read->config.arch, arch);
+        QCOMPARE(read->parameters, o.config.parameterCount());
+        auto s = Segmenter::load(o.outDir);
+        QVERIFY2(s.ok(), qPrintable(s.error()));
+        auto logits = s->logits(train.features[0]);
+        QVERIFY2(logits.ok(), qPrintable(logits.error()));
+        QCOMPARE(logits->rows(), 5);
+        QCOMPARE(logits->cols(), train.features[0].cols());
     }
 
     void badBundlesAndInputs()

@@ -4,6 +4,12 @@
 //   mstcnpp: MS-TCN++ (dual-dilated prediction-generation stage + refinement stages)
 //   mstcn:   MS-TCN (v1): every stage a single-stage TCN of dilated residual layers
 //   tcn:     one single-stage TCN
+//   asformer: ASFormer as released (an encoder and stages-1 decoders of sliding-window attention
+//            layers; docs/method.md, Baselines). layersPG: encoder layers, layersR: layers of each
+//            decoder, dropout: the layers' dropout, channelMasking: the input channels dropped.
+//   bilstm:  a bidirectional LSTM with a linear classifier per frame. layersPG: LSTM layers,
+//            featureMaps: hidden units per direction, dropout: between layers and before the
+//            classifier.
 // `causal` pads every dilated convolution on the left only, so the output at frame t depends on
 // frames 0..t and nothing later (online use: docs/intention.md); the 1x1 layers are unchanged and
 // the parameter count is the same.
@@ -23,12 +29,14 @@ struct ModelConfig {
     int layersR = 14;      // layers of every refinement stage
     int featureMaps = 64;
     double dropout = 0.6;
+    double channelMasking = 0.0; // asformer: whole input feature channels dropped in training
     int featureDim = 192;
     int classes = 22;
     bool causal = false;
 
     static QStringList architectures();
-    // The paper's configuration of an architecture (mstcn: 4 stages of 10 layers; tcn: 1 stage).
+    // The paper's configuration of an architecture (mstcn: 4 stages of 10 layers; tcn: 1 stage;
+    // asformer: the release's; bilstm: 2 layers of 256 per direction).
     static ModelConfig defaults(const QString &arch);
 
     // Trainable parameters, computed from the shapes (equals the torch model's count).

@@ -4,6 +4,8 @@
 
 #include "ml/modelprobe.h"
 
+#include <QFile>
+
 namespace xtas::probe {
 
 qint64 instantiatedParameters(const ModelConfig &config)
@@ -85,6 +87,25 @@ bool saveWeightsAs(const ModelConfig &config, const QString &dtype, const QStrin
     ml::SegmentationNet net(config);
     net->to(dtype == QLatin1String("float16") ? torch::kHalf : torch::kDouble);
     return ml::saveModule(*net, path).ok();
+}
+
+bool saveReferenceCase(const ModelConfig &config, std::uint64_t seed, const FloatMatrix &features, const QString &path)
+{
+    torch::InferenceMode guard;
+    torch::manual_seed(seed);
+    ml::SegmentationNet net(config);
+    net->eval();
+    c10::Dict<std::string, torch::Tensor> out;
+    for (const auto &p : net->named_parameters())
+        out.insert(p.key(), p.value().detach().clone());
+    const torch::Tensor x = ml::toTensor(features);
+    out.insert("input", x.clone());
+    const auto stages = net->forward(x, torch::ones({1, 1, features.cols()}));
+    for (std::size_t s = 0; s < stages.size(); ++s)
+        out.insert("stage" + std::to_string(s), stages[s].clone());
+    const std::vector<char> bytes = torch::pickle_save(c10::IValue(out));
+    QFile f(path);
+    return f.open(QIODevice::WriteOnly) && f.write(bytes.data(), qint64(bytes.size())) == qint64(bytes.size());
 }
 
 } // namespace xtas::probe

@@ -35,4 +35,9 @@ double loss(const std::vector<std::vector<FloatMatrix>> &videoStageLogits, const
 // "float64") to `path`, as another program might have saved them (tests of the loader).
 bool saveWeightsAs(const ModelConfig &config, const QString &dtype, const QString &path);
 
+// Writes, as a pickle that Python's torch.load reads, a dict of a model built from `config` with
+// `seed`: its parameters by name, "input" (1, D, T) and "stage<k>" the eval-mode logits of every
+// stage, for a cross-check against an independent PyTorch implementation.
+bool saveReferenceCase(const ModelConfig &config, std::uint64_t seed, const FloatMatrix &features, const QString &path);
+
 } // namespace xtas::probe

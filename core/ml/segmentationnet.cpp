@@ -79,6 +79,14 @@ torch::Tensor StageImpl::forward(const torch::Tensor &x, const torch::Tensor &ma
 
 SegmentationNetImpl::SegmentationNetImpl(const ModelConfig &config) : m_config(config)
 {
+    if (config.arch == QLatin1String("asformer")) {
+        m_asformer = register_module("asformer", AsformerNet(config));
+        return;
+    }
+    if (config.arch == QLatin1String("bilstm")) {
+        m_bilstm = register_module("bilstm", BilstmNet(config));
+        return;
+    }
     const bool plusPlus = config.arch == QLatin1String("mstcnpp");
     m_stages.push_back(register_module("stage0", Stage(config.featureDim, config.featureMaps, config.classes,
                                                        config.layersPG, config.dropout, plusPlus, config.causal)));
@@ -90,6 +98,10 @@ SegmentationNetImpl::SegmentationNetImpl(const ModelConfig &config) : m_config(c
 
 std::vector<torch::Tensor> SegmentationNetImpl::forward(const torch::Tensor &features, const torch::Tensor &mask)
 {
+    if (m_asformer)
+        return m_asformer(features, mask);
+    if (m_bilstm)
+        return m_bilstm(features, mask);
     std::vector<torch::Tensor> outputs;
     outputs.push_back(m_stages.front()(features * mask, mask));
     for (std::size_t s = 1; s < m_stages.size(); ++s)

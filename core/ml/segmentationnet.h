@@ -1,11 +1,14 @@
 #pragma once
 // SegmentationNet: MS-TCN++, MS-TCN and the single-stage TCN as one torch module
-// (docs/method.md, Segmentation model). Internal to core/ml: includes torch. Every layer output is multiplied by the frame
+// (docs/method.md, Segmentation model), or one of the baselines ASFormer and BiLSTM behind the same
+// interface (their weights under "asformer." and "bilstm."). Internal to core/ml: includes torch. Every layer output is multiplied by the frame
 // mask, so a zero-padded batch gives the same outputs as each sequence alone.
 // Inputs: features (B, D, T), mask (B, 1, T) of 0/1; output: the logits (B, C, T) of every stage.
 // A causal net pads its dilated convolutions with 2 x dilation zeros on the left and none on the
 // right, so frame t sees frames t - 2d, t - d and t only.
 
+#include "ml/asformernet.h"
+#include "ml/bilstmnet.h"
 #include "ml/modelconfig.h"
 
 #include <torch/torch.h>
@@ -75,6 +78,8 @@ public:
 private:
     ModelConfig m_config;
     std::vector<Stage> m_stages;
+    AsformerNet m_asformer{nullptr};
+    BilstmNet m_bilstm{nullptr};
 };
 TORCH_MODULE(SegmentationNet);
 

@@ -1,0 +1,29 @@
+#pragma once
+// The BiLSTM baseline of Table 1: a bidirectional LSTM over the frame features and a linear
+// classifier per frame (docs/method.md, Baselines). Internal to core/ml: includes torch.
+// Padded videos of a batch are packed, so each direction runs over a video's own frames and a
+// padded batch gives the outputs of its videos one by one.
+
+#include "ml/modelconfig.h"
+
+#include <torch/torch.h>
+
+#include <vector>
+
+namespace xtas::ml {
+
+class BilstmNetImpl : public torch::nn::Module {
+public:
+    explicit BilstmNetImpl(const ModelConfig &config);
+    // features (B, D, T), mask (B, 1, T) of 0/1 with each video's frames first; one stage of
+    // logits (B, C, T).
+    std::vector<torch::Tensor> forward(const torch::Tensor &features, const torch::Tensor &mask);
+
+private:
+    torch::nn::LSTM m_lstm{nullptr};
+    torch::nn::Dropout m_dropout{nullptr};
+    torch::nn::Linear m_classifier{nullptr};
+};
+TORCH_MODULE(BilstmNet);
+
+} // namespace xtas::ml
