@@ -1353,6 +1353,38 @@ Start the annotation of %2 another way? The label file stays as it is; saving wr
 
 Die Annotation von %2 anders beginnen? Die Label-Datei bleibt, wie sie ist; Speichern schreibt annotations/%2.json.</translation>
     </message>
+    <message>
+        <source>Open &amp;Recent</source>
+        <translation>&amp;Zuletzt geöffnet</translation>
+    </message>
+    <message>
+        <source>Undone: %1</source>
+        <translation>Rückgängig gemacht: %1</translation>
+    </message>
+    <message>
+        <source>Redone: %1</source>
+        <translation>Wiederhergestellt: %1</translation>
+    </message>
+    <message>
+        <source>Could not reopen %1: %2</source>
+        <translation>%1 konnte nicht wieder geöffnet werden: %2</translation>
+    </message>
+    <message>
+        <source>Reopened %1 where you left it</source>
+        <translation>%1 dort wieder geöffnet, wo Sie aufgehört haben</translation>
+    </message>
+    <message>
+        <source>Space plays, S splits at the playhead, a digit relabels, Ctrl+S saves; every stream is in the browser on the left.</source>
+        <translation>Leertaste spielt ab, S teilt am Abspielkopf, eine Ziffer beschriftet neu, Strg+S speichert; alle Streams stehen links im Browser.</translation>
+    </message>
+    <message>
+        <source>The folder no longer exists</source>
+        <translation>Der Ordner existiert nicht mehr</translation>
+    </message>
+    <message>
+        <source>Clear Recent Datasets</source>
+        <translation>Liste der zuletzt geöffneten Datensätze leeren</translation>
+    </message>
 </context>
 <context>
     <name>xtas::NowNextPanel</name>
@@ -1762,6 +1794,22 @@ Die Annotation von %2 anders beginnen? Die Label-Datei bleibt, wie sie ist; Spei
     <message>
         <source>Language (after restart)</source>
         <translation>Sprache (nach Neustart)</translation>
+    </message>
+    <message>
+        <source>your name (no login name is set)</source>
+        <translation>Ihr Name (kein Anmeldename gesetzt)</translation>
+    </message>
+    <message>
+        <source>empty: the login name, %1</source>
+        <translation>leer: der Anmeldename, %1</translation>
+    </message>
+    <message>
+        <source>Recorded as the author of every segment you edit</source>
+        <translation>Wird als Autor jedes Segments gespeichert, das Sie bearbeiten</translation>
+    </message>
+    <message>
+        <source>Annotator</source>
+        <translation>Annotator</translation>
     </message>
 </context>
 <context>

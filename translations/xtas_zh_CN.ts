@@ -1345,6 +1345,38 @@ Start the annotation of %2 another way? The label file stays as it is; saving wr
 
 以其他方式开始 %2 的标注吗?标签文件保持不变;保存时写入 annotations/%2.json。</translation>
     </message>
+    <message>
+        <source>Open &amp;Recent</source>
+        <translation>最近打开(&amp;R)</translation>
+    </message>
+    <message>
+        <source>Undone: %1</source>
+        <translation>已撤销:%1</translation>
+    </message>
+    <message>
+        <source>Redone: %1</source>
+        <translation>已重做:%1</translation>
+    </message>
+    <message>
+        <source>Could not reopen %1: %2</source>
+        <translation>无法重新打开 %1:%2</translation>
+    </message>
+    <message>
+        <source>Reopened %1 where you left it</source>
+        <translation>已在上次停下的位置重新打开 %1</translation>
+    </message>
+    <message>
+        <source>Space plays, S splits at the playhead, a digit relabels, Ctrl+S saves; every stream is in the browser on the left.</source>
+        <translation>空格键播放,S 在播放头处分割,数字键重新标注,Ctrl+S 保存;所有流都在左侧浏览器中。</translation>
+    </message>
+    <message>
+        <source>The folder no longer exists</source>
+        <translation>该文件夹已不存在</translation>
+    </message>
+    <message>
+        <source>Clear Recent Datasets</source>
+        <translation>清除最近的数据集</translation>
+    </message>
 </context>
 <context>
     <name>xtas::NowNextPanel</name>
@@ -1753,6 +1785,22 @@ Start the annotation of %2 another way? The label file stays as it is; saving wr
     <message>
         <source>Language (after restart)</source>
         <translation>语言（重启后生效）</translation>
+    </message>
+    <message>
+        <source>your name (no login name is set)</source>
+        <translation>您的姓名(未设置登录名)</translation>
+    </message>
+    <message>
+        <source>empty: the login name, %1</source>
+        <translation>留空:使用登录名 %1</translation>
+    </message>
+    <message>
+        <source>Recorded as the author of every segment you edit</source>
+        <translation>记录为您编辑的每个片段的作者</translation>
+    </message>
+    <message>
+        <source>Annotator</source>
+        <translation>标注者</translation>
     </message>
 </context>
 <context>

@@ -153,6 +153,11 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     m_transport->addWidget(m_speed);
     m_transport->addStretch(1);
     m_transport->addWidget(m_position);
+    // Every shortcut in its action's tooltip (menus show them; buttons and toolbars do not).
+    for (QAction *a : findChildren<QAction *>())
+        if (!a->shortcut().isEmpty())
+            a->setToolTip(QStringLiteral("%1 (%2)").arg(QString(a->text()).remove(QLatin1Char('&')).remove(QStringLiteral("...")),
+                                                         a->shortcut().toString(QKeySequence::NativeText)));
 
     connect(m_tree->selectionModel(), &QItemSelectionModel::currentChanged, this, &MainWindow::showSelection);
     connect(m_tree, &QTreeView::activated, this, [this] { m_timeline->setFocus(); }); // Enter: start annotating
@@ -173,6 +178,7 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
         QAction *play = action(QStringLiteral("play"));
         play->setText(playing ? tr("Pause") : tr("Play"));
         play->setIconText(play->text());
+        play->setToolTip(QStringLiteral("%1 (%2)").arg(play->text(), play->shortcut().toString(QKeySequence::NativeText)));
     });
     m_reviewPanel->setGroundTruthLookup([this](const QString &stream, int frame) {
         const AnnotationEditor *e = m_workspace->openEditor(stream);
@@ -300,6 +306,11 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
         loadPredictions(predictions, nullptr, true);
     rebuildReview(); // the old dataset's queue must not stay behind
     updateActions();
+    if (m_recordSession) {
+        m_settings.rememberDataset(QFileInfo(m_dataset.root).absoluteFilePath());
+        saveSettings();
+        rebuildRecentMenu();
+    }
     return true;
 }
 
@@ -723,8 +734,11 @@ void MainWindow::closeEvent(QCloseEvent *event)
     m_deferredQuestions.clear(); // quitting: nothing more to ask, nothing more to start
     m_closing = true;
     cancelJobsAndWait();
-    QSettings store;
-    m_settings.save(store);
+    if (m_recordSession) {
+        m_settings.lastStream = m_stream;
+        m_settings.lastFrame = m_playhead;
+    }
+    saveSettings();
     m_playback->stop();
     event->accept();
 }

@@ -107,6 +107,17 @@ public:
     static QString xtasProgram();
     const WorkbenchSettings &settings() const { return m_settings; }
     void applySettings(const WorkbenchSettings &settings);
+
+    // Where the last session stopped: reopens the most recent dataset at its stream and frame.
+    // False (and nothing changed) when there is none or it cannot be opened any more.
+    bool restoreSession();
+    // Whether opening datasets and closing record the session (recent datasets, stream, frame);
+    // off for screenshots.
+    void setSessionRecorded(bool on) { m_recordSession = on; }
+    // Selects the dataset's first stream (the first screen of a fresh start).
+    bool selectFirstStream();
+    // A short hint on what to do first, in the status bar.
+    void showFirstSteps();
     void setAutosaveInterval(int ms);
     int autosaveInterval() const;
     bool isAutosaveActive() const;
@@ -278,6 +289,10 @@ private:
     JobQueue *m_jobs = nullptr;
     JobsPanel *m_jobsPanel = nullptr;
     QMenu *m_splitMenu = nullptr;
+    QMenu *m_recentMenu = nullptr;
+    bool m_recordSession = true;
+    void rebuildRecentMenu();
+    void saveSettings();
     ReviewQueue m_review;
     ReviewQueue::DecisionChanges m_unsavedDecisions;
     ReviewPanel *m_reviewPanel = nullptr;

@@ -50,6 +50,8 @@ void MainWindow::createActions()
     named(file->addAction(tr("&Open Dataset..."), this, &MainWindow::openDialog), QStringLiteral("open"))->setShortcut(QKeySequence::Open);
     named(file->addAction(tr("Open &Sample"), this, [this] { openDataset(m_sampleFolder); }), QStringLiteral("openSample"))
         ->setEnabled(!m_sampleFolder.isEmpty());
+    m_recentMenu = file->addMenu(tr("Open &Recent"));
+    m_recentMenu->setObjectName(QStringLiteral("recentMenu"));
     file->addSeparator();
     named(file->addAction(tr("Load &Predictions..."), this, [this] {
         const QString dir = QFileDialog::getExistingDirectory(this, tr("Prediction Folder (xtas predict --out)"), m_dataset.root);
@@ -80,6 +82,15 @@ void MainWindow::createActions()
     redo->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)});
     edit->addAction(undo);
     edit->addAction(redo);
+    // Say what was undone: the group's own slot has run when triggered() reaches us.
+    connect(undo, &QAction::triggered, this, [this] {
+        if (!m_undoGroup->redoText().isEmpty())
+            m_status->setText(tr("Undone: %1").arg(m_undoGroup->redoText()));
+    });
+    connect(redo, &QAction::triggered, this, [this] {
+        if (!m_undoGroup->undoText().isEmpty())
+            m_status->setText(tr("Redone: %1").arg(m_undoGroup->undoText()));
+    });
     edit->addSeparator();
     addPlayerAction(edit, QStringLiteral("relabel"), tr("Re&label Segment..."), {QKeySequence(Qt::Key_F2), QKeySequence(Qt::Key_Return)},
                     [this] { openLabelPalette(); });

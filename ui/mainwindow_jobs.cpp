@@ -97,6 +97,8 @@ void MainWindow::createModelActions()
 void MainWindow::applySettings(const WorkbenchSettings &settings)
 {
     m_settings = settings;
+    m_workspace->setAuthor(settings.author());
+    rebuildRecentMenu();
     if (settings.autosaveSeconds > 0) {
         setAutosaveInterval(settings.autosaveSeconds * 1000);
         m_autosave->start();

@@ -16,7 +16,7 @@ namespace xtas {
 SettingsDialog::SettingsDialog(const WorkbenchSettings &settings, QWidget *parent)
     : QDialog(parent), m_base(settings), m_endpoint(new QLineEdit(settings.vlm.endpoint)), m_model(new QLineEdit(settings.vlm.model)),
       m_maxTokens(new QSpinBox), m_temperature(new QDoubleSpinBox), m_timeout(new QSpinBox), m_threads(new QSpinBox),
-      m_autosave(new QSpinBox), m_language(new QComboBox)
+      m_autosave(new QSpinBox), m_language(new QComboBox), m_annotator(new QLineEdit(settings.annotator))
 {
     setWindowTitle(tr("Settings"));
     m_endpoint->setPlaceholderText(QStringLiteral("http://127.0.0.1:8000/v1"));
@@ -40,6 +40,9 @@ SettingsDialog::SettingsDialog(const WorkbenchSettings &settings, QWidget *paren
     for (const auto &[code, name] : WorkbenchSettings::languages())
         m_language->addItem(name, code);
     m_language->setCurrentIndex(std::max(0, m_language->findData(settings.language)));
+    const QString login = qEnvironmentVariable("USER", qEnvironmentVariable("USERNAME"));
+    m_annotator->setPlaceholderText(login.isEmpty() ? tr("your name (no login name is set)") : tr("empty: the login name, %1").arg(login));
+    m_annotator->setToolTip(tr("Recorded as the author of every segment you edit"));
 
     auto *vlm = new QGroupBox(tr("Vision-language model (OpenAI-compatible server)"));
     auto *vlmForm = new QFormLayout(vlm);
@@ -55,6 +58,7 @@ SettingsDialog::SettingsDialog(const WorkbenchSettings &settings, QWidget *paren
     vlmForm->addRow(key);
     auto *general = new QGroupBox(tr("General"));
     auto *generalForm = new QFormLayout(general);
+    generalForm->addRow(tr("Annotator"), m_annotator);
     generalForm->addRow(tr("Torch threads"), m_threads);
     generalForm->addRow(tr("Autosave every"), m_autosave);
     generalForm->addRow(tr("Language (after restart)"), m_language);
@@ -78,6 +82,7 @@ WorkbenchSettings SettingsDialog::settings() const
     s.threads = m_threads->value();
     s.autosaveSeconds = m_autosave->value();
     s.language = m_language->currentData().toString();
+    s.annotator = m_annotator->text().trimmed();
     return s;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// SettingsDialog: edits WorkbenchSettings (VLM server, threads, autosave, language). The API key
+// SettingsDialog: edits WorkbenchSettings (VLM server, threads, autosave, language, annotator). The API key
 // is deliberately not a field: it is read from XTAS_VLM_API_KEY and never stored.
 
 #include "app/workbenchsettings.h"
@@ -22,6 +22,7 @@ public:
     QLineEdit *endpointEdit() const { return m_endpoint; }
     QComboBox *languageBox() const { return m_language; }
     QSpinBox *autosaveBox() const { return m_autosave; }
+    QLineEdit *annotatorEdit() const { return m_annotator; }
 
 private:
     WorkbenchSettings m_base;
@@ -33,6 +34,7 @@ private:
     QSpinBox *m_threads;
     QSpinBox *m_autosave;
     QComboBox *m_language;
+    QLineEdit *m_annotator;
 };
 
 } // namespace xtas

@@ -95,7 +95,12 @@ int main(int argc, char **argv)
     xtas::MainWindow window(sample);
     QString error;
     const bool screenshot = parser.isSet(QStringLiteral("screenshot"));
-    if (!window.openDataset(folder, &error, screenshot)) {
+    // A screenshot is no session of the user's: it neither reopens nor records one.
+    window.setSessionRecorded(!screenshot);
+    // Without a dataset named: where the last session stopped, else the sample's first stream.
+    const bool restored = !screenshot && parser.positionalArguments().isEmpty() && !parser.isSet(QStringLiteral("stream")) &&
+                          window.restoreSession();
+    if (!restored && !window.openDataset(folder, &error, screenshot)) {
         if (screenshot) {
             fprintf(stderr, "xtas-workbench: %s\n", qPrintable(error));
             return 1;
@@ -106,6 +111,8 @@ int main(int argc, char **argv)
         if (screenshot)
             return 1;
     }
+    if (!screenshot && !restored && window.currentStream().isEmpty() && window.selectFirstStream())
+        window.showFirstSteps();
     if (parser.isSet(QStringLiteral("compare")) && !window.loadComparison(parser.value(QStringLiteral("compare")), &error, screenshot)) {
         fprintf(stderr, "xtas-workbench: %s\n", qPrintable(error));
         if (screenshot)

@@ -19,6 +19,12 @@ WorkbenchSettings WorkbenchSettings::load(QSettings &s)
     out.language = s.value(QStringLiteral("language")).toString();
     out.modelBundle = s.value(QStringLiteral("modelBundle")).toString();
     out.backbone = s.value(QStringLiteral("backbone")).toString();
+    out.annotator = s.value(QStringLiteral("annotator")).toString().trimmed();
+    for (const QString &folder : s.value(QStringLiteral("recentDatasets")).toStringList())
+        if (!folder.isEmpty() && !out.recentDatasets.contains(folder) && out.recentDatasets.size() < kRecentDatasets)
+            out.recentDatasets << folder;
+    out.lastStream = s.value(QStringLiteral("session/stream")).toString();
+    out.lastFrame = std::max(0, s.value(QStringLiteral("session/frame"), 0).toInt());
     return out;
 }
 
@@ -34,6 +40,10 @@ void WorkbenchSettings::save(QSettings &s) const
     s.setValue(QStringLiteral("language"), language);
     s.setValue(QStringLiteral("modelBundle"), modelBundle);
     s.setValue(QStringLiteral("backbone"), backbone);
+    s.setValue(QStringLiteral("annotator"), annotator);
+    s.setValue(QStringLiteral("recentDatasets"), recentDatasets);
+    s.setValue(QStringLiteral("session/stream"), lastStream);
+    s.setValue(QStringLiteral("session/frame"), lastFrame);
     s.sync();
 }
 
@@ -41,7 +51,23 @@ bool WorkbenchSettings::operator==(const WorkbenchSettings &o) const
 {
     return vlm.endpoint == o.vlm.endpoint && vlm.model == o.vlm.model && vlm.maxTokens == o.vlm.maxTokens
            && vlm.temperature == o.vlm.temperature && vlm.timeoutMs == o.vlm.timeoutMs && threads == o.threads
-           && autosaveSeconds == o.autosaveSeconds && language == o.language && modelBundle == o.modelBundle && backbone == o.backbone;
+           && autosaveSeconds == o.autosaveSeconds && language == o.language && modelBundle == o.modelBundle && backbone == o.backbone
+           && annotator == o.annotator && recentDatasets == o.recentDatasets && lastStream == o.lastStream && lastFrame == o.lastFrame;
+}
+
+void WorkbenchSettings::rememberDataset(const QString &folder)
+{
+    if (folder.isEmpty())
+        return;
+    recentDatasets.removeAll(folder);
+    recentDatasets.prepend(folder);
+    while (recentDatasets.size() > kRecentDatasets)
+        recentDatasets.removeLast();
+}
+
+QString WorkbenchSettings::author() const
+{
+    return annotator.isEmpty() ? qEnvironmentVariable("USER", qEnvironmentVariable("USERNAME")) : annotator;
 }
 
 QList<std::pair<QString, QString>> WorkbenchSettings::languages()

@@ -1,0 +1,208 @@
+// The workbench between sessions and its small courtesies (issue 16): the annotator's name as
+// the author of edits, recent datasets, picking up where the last session stopped, status
+// messages for undo and redo, and shortcuts in tooltips. Settings go to a temporary folder.
+#include "mainwindow.h"
+#include "settingsdialog.h"
+#include "testutil.h"
+#include "timelinewidget.h"
+
+#include <QLabel>
+#include <QLineEdit>
+#include <QMenu>
+#include <QProcess>
+#include <QSettings>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace xtas;
+
+namespace {
+
+const QString kSample = QStringLiteral(XTAS_SOURCE_DIR "/samples/toycar");
+
+QString statusOf(const MainWindow &w)
+{
+    const QLabel *l = w.statusBar()->findChild<QLabel *>();
+    return l ? l->text() : QString();
+}
+
+QStringList recentEntries(const MainWindow &w)
+{
+    QStringList out;
+    const QMenu *menu = w.findChild<QMenu *>(QStringLiteral("recentMenu"));
+    if (!menu)
+        return {QStringLiteral("<no menu>")};
+    for (const QAction *a : menu->actions())
+        if (!a->isSeparator() && a->objectName() != QLatin1String("clearRecent"))
+            out << a->text() + (a->isEnabled() ? QString() : QStringLiteral(" (gone)"));
+    return out;
+}
+
+} // namespace
+
+class TestWorkbenchSession : public QObject {
+    Q_OBJECT
+private:
+    QTemporaryDir m_dir;
+
+    QString freshSample(const QString &name)
+    {
+        const QString ds = m_dir.filePath(name);
+        QDir(ds).removeRecursively();
+        return test::copyTree(kSample, ds) ? ds : QString();
+    }
+    // Every test starts from no settings at all.
+    void clearSettings()
+    {
+        QSettings store;
+        store.clear();
+        store.sync();
+    }
+
+private Q_SLOTS:
+    void initTestCase()
+    {
+        QStandardPaths::setTestModeEnabled(true);
+        QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, m_dir.filePath(QStringLiteral("settings")));
+    }
+    void init() { clearSettings(); }
+
+    void annotatorNameIsTheAuthorOfEdits()
+    {
+        const QString ds = freshSample(QStringLiteral("author"));
+        MainWindow w{QString()};
+        QString error;
+        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
+        QVERIFY(w.selectStream(QStringLiteral("robot_001_left")));
+        WorkbenchSettings s = w.settings();
+        s.annotator = QStringLiteral("Ada Lovelace");
+        w.applySettings(s);
+        w.seek(200);
+        w.action(QStringLiteral("split"))->trigger();
+        const auto &segments = w.currentEditor()->document().segments;
+        const int row = segmentAt(w.currentEditor()->document().plainSegments(), 200);
+        QCOMPARE(segments[std::size_t(row)].author, QStringLiteral("Ada Lovelace"));
+        // The dialog edits the name; empty means the login name.
+        SettingsDialog dialog(s);
+        QCOMPARE(dialog.annotatorEdit()->text(), QStringLiteral("Ada Lovelace"));
+        dialog.annotatorEdit()->setText(QStringLiteral("  Grace  "));
+        QCOMPARE(dialog.settings().annotator, QStringLiteral("Grace"));
+        dialog.annotatorEdit()->clear();
+        QCOMPARE(dialog.settings().author(), qEnvironmentVariable("USER", qEnvironmentVariable("USERNAME")));
+        // And it survives a restart.
+        QSettings store;
+        s.save(store);
+        QCOMPARE(WorkbenchSettings::load(store).annotator, QStringLiteral("Ada Lovelace"));
+    }
+
+    void recentDatasetsAndWhereTheSessionStopped()
+    {
+        const QString a = freshSample(QStringLiteral("first")), b = freshSample(QStringLiteral("second"));
+        {
+            MainWindow w{QString()};
+            QString error;
+            QVERIFY2(w.openDataset(a, &error, true), qPrintable(error));
+            QVERIFY2(w.openDataset(b, &error, true), qPrintable(error));
+            QVERIFY2(w.openDataset(a, &error, true), qPrintable(error)); // once in the list, first again
+            QCOMPARE(recentEntries(w), QStringList({QDir::toNativeSeparators(a), QDir::toNativeSeparators(b)}));
+            QVERIFY(w.selectStream(QStringLiteral("robot_002_right")));
+            w.seek(123);
+            QVERIFY(w.close());
+        }
+        {
+            MainWindow w{QString()};
+            QVERIFY(w.restoreSession());
+            QCOMPARE(QFileInfo(w.dataset().root).absoluteFilePath(), QFileInfo(a).absoluteFilePath());
+            QCOMPARE(w.currentStream(), QStringLiteral("robot_002_right"));
+            QCOMPARE(w.playhead(), 123);
+            QVERIFY2(statusOf(w).contains(QStringLiteral("where you left it")), qPrintable(statusOf(w)));
+        }
+        // A folder that is gone: shown disabled in the menu, and no session to pick up.
+        QVERIFY(QDir(a).removeRecursively());
+        MainWindow w{QString()};
+        QCOMPARE(recentEntries(w), QStringList({QDir::toNativeSeparators(a) + QStringLiteral(" (gone)"), QDir::toNativeSeparators(b)}));
+        QVERIFY(!w.restoreSession());
+        QVERIFY(w.dataset().root.isEmpty());
+        // Clearing the list empties the menu and the stored settings.
+        w.findChild<QAction *>(QStringLiteral("clearRecent"))->trigger();
+        QVERIFY(recentEntries(w).isEmpty());
+        QSettings store;
+        QVERIFY(WorkbenchSettings::load(store).recentDatasets.isEmpty());
+    }
+
+    void aSessionThatStoppedOnAnUnknownStreamStartsAtTheFirst()
+    {
+        const QString ds = freshSample(QStringLiteral("unknown"));
+        WorkbenchSettings s;
+        s.rememberDataset(QFileInfo(ds).absoluteFilePath());
+        s.lastStream = QStringLiteral("renamed_meanwhile");
+        s.lastFrame = 50;
+        {
+            QSettings store;
+            s.save(store);
+        }
+        MainWindow w{QString()};
+        QVERIFY(w.restoreSession());
+        QVERIFY(!w.currentStream().isEmpty());
+        QCOMPARE(w.currentStream(), w.dataset().stream(w.dataset().allStreams().front()).name);
+    }
+
+    void recentListKeepsEightDistinctFolders()
+    {
+        WorkbenchSettings s;
+        for (int i = 0; i < 12; ++i)
+            s.rememberDataset(QStringLiteral("/data/%1").arg(i % 10));
+        QCOMPARE(s.recentDatasets.size(), WorkbenchSettings::kRecentDatasets);
+        QCOMPARE(s.recentDatasets.front(), QStringLiteral("/data/1"));
+        QCOMPARE(s.recentDatasets.at(1), QStringLiteral("/data/0"));
+        QCOMPARE(s.recentDatasets.removeDuplicates(), qsizetype(0));
+    }
+
+    void undoAndRedoSayWhatTheyDid()
+    {
+        const QString ds = freshSample(QStringLiteral("undo"));
+        MainWindow w{QString()};
+        QString error;
+        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
+        QVERIFY(w.selectStream(QStringLiteral("robot_001_left")));
+        w.seek(200);
+        w.action(QStringLiteral("split"))->trigger();
+        const QString what = w.action(QStringLiteral("undo"))->text().remove(QLatin1Char('&')).section(QLatin1Char(' '), 1);
+        QVERIFY(!what.isEmpty());
+        w.action(QStringLiteral("undo"))->trigger();
+        QVERIFY2(statusOf(w).startsWith(QStringLiteral("Undone: ")) && statusOf(w).contains(what), qPrintable(statusOf(w) + " / " + what));
+        w.action(QStringLiteral("redo"))->trigger();
+        QVERIFY2(statusOf(w).startsWith(QStringLiteral("Redone: ")) && statusOf(w).contains(what), qPrintable(statusOf(w)));
+    }
+
+    void shortcutsAreInTheTooltips()
+    {
+        MainWindow w{QString()};
+        QCOMPARE(w.action(QStringLiteral("save"))->toolTip(), QStringLiteral("Save Annotation (%1)").arg(QKeySequence(QKeySequence::Save).toString(QKeySequence::NativeText)));
+        QCOMPARE(w.action(QStringLiteral("play"))->toolTip(), QStringLiteral("Play (Space)"));
+        QCOMPARE(w.action(QStringLiteral("split"))->toolTip(), QStringLiteral("Split at Playhead (S)"));
+    }
+
+    // A screenshot run reads and writes no session: the user's recent list stays as it was.
+    void screenshotsRecordNoSession()
+    {
+        QTemporaryDir config;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert(QStringLiteral("XDG_CONFIG_HOME"), config.path());
+        env.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("offscreen"));
+        QProcess p;
+        p.setProcessEnvironment(env);
+        p.start(QStringLiteral(XTAS_WORKBENCH_BIN), {kSample, QStringLiteral("--stream"), QStringLiteral("robot_001_left"),
+                                                     QStringLiteral("--screenshot"), config.filePath(QStringLiteral("shot.png"))});
+        QVERIFY(p.waitForFinished(120000));
+        QCOMPARE(p.exitCode(), 0);
+        QSettings written(config.filePath(QStringLiteral("XTAS/XTAS Workbench.conf")), QSettings::NativeFormat);
+        QVERIFY2(written.value(QStringLiteral("recentDatasets")).toStringList().isEmpty(),
+                 qPrintable(written.value(QStringLiteral("recentDatasets")).toStringList().join(QLatin1Char(','))));
+    }
+};
+
+QTEST_MAIN(TestWorkbenchSession)
+#include "test_workbench_session.moc"
