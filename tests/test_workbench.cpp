@@ -486,29 +486,71 @@ private Q_SLOTS:
         QCOMPARE(t->framesPerPixel(), fitted);
     }
 
+    // Playback runs on a fake clock the test steps (5 ms a tick, as the timer would at 4x), so
+    // what it sees does not depend on how fast the machine decodes.
     void playsAndLoopsInsideTheSegment()
     {
+        qint64 now = 0; // before the window: its controller reads it until the end
         auto w = openWindow(QStringLiteral("robot_001_left"));
+        PlaybackController *p = w->playback();
+        p->setClock([&now] { return now; });
+        const StreamInfo &stream = w->dataset().stream(w->dataset().find(QStringLiteral("robot_001_left")));
+        const int offset = stream.frameOffset;
         const Segments segs = segmentsOf(*w);
         const Segment s = segs[4];
-        w->seek(s.start);
+        QVERIFY(s.end - s.start >= 2);
+        w->seek(s.start + offset);
         w->action(QStringLiteral("loop"))->trigger();
-        w->playback()->setSpeedQuarters(16);
+        p->setSpeedQuarters(16);
         w->action(QStringLiteral("play"))->trigger();
-        QVERIFY(w->playback()->isPlaying());
-        int seen = 0;
-        for (int i = 0; i < 60; ++i) { // 1.2 s at 4x: the 24-frame segment loops several times
-            QTest::qWait(20);
-            QVERIFY2(w->playhead() >= s.start && w->playhead() < s.end, qPrintable(QString::number(w->playhead())));
-            seen = std::max(seen, w->playhead());
+        QVERIFY(p->isPlaying());
+        // Three times round the segment, and a bit: it stays inside and starts over at its start.
+        const qint64 loopMs = qint64(s.end - s.start) * 1000 * stream.fps.den / (stream.fps.num * 4);
+        int previous = w->playhead(), highest = previous, wraps = 0;
+        for (; now < 3 * loopMs + 50; now += 5) {
+            p->tick();
+            const int frame = w->playhead();
+            QVERIFY2(frame >= s.start + offset && frame < s.end + offset, qPrintable(QStringLiteral("frame %1 at %2 ms").arg(frame).arg(now)));
+            if (frame < previous) {
+                QCOMPARE(previous, s.end + offset - 1); // wrapped from the segment's last frame
+                QCOMPARE(frame, s.start + offset);      // to its first
+                ++wraps;
+            }
+            highest = std::max(highest, frame);
+            previous = frame;
         }
-        QVERIFY(seen > s.start);
+        QCOMPARE(wraps, 3);
+        QCOMPARE(highest, s.end + offset - 1);
+        QVERIFY(p->isPlaying());
         w->action(QStringLiteral("play"))->trigger();
-        QVERIFY(!w->playback()->isPlaying());
+        QVERIFY(!p->isPlaying());
+        now += 1000; // paused: the clock moves on, the playhead does not
+        p->tick();
+        QCOMPARE(w->playhead(), previous);
+
+        // Loop off: from 600 to the end (698), where it stops, on the first tick past the end.
         w->action(QStringLiteral("loop"))->trigger();
         w->seek(600);
         w->action(QStringLiteral("play"))->trigger();
-        QTRY_VERIFY_WITH_TIMEOUT(!w->playback()->isPlaying(), 10000); // stops at the end
+        QVERIFY(p->isPlaying());
+        const int length = w->timeline()->length();
+        QCOMPARE(length, 699);
+        const qint64 started = now;
+        // Frame 699 (one past the end) is due after 99 frames at 4x.
+        const qint64 endMs = started + (qint64(length - 600) * 1000 * stream.fps.den + stream.fps.num * 4 - 1) / (stream.fps.num * 4);
+        previous = w->playhead();
+        for (; now < endMs; ++now) {
+            p->tick();
+            QVERIFY2(p->isPlaying(), qPrintable(QStringLiteral("stopped at frame %1 after %2 ms").arg(w->playhead()).arg(now - started)));
+            QVERIFY(w->playhead() >= previous && w->playhead() <= 698);
+            previous = w->playhead();
+        }
+        QCOMPARE(w->playhead(), 698); // the last frame was shown while playing
+        p->tick();
+        QVERIFY(!p->isPlaying()); // stops at the end
+        QCOMPARE(w->playhead(), 698);
+        now += 1000;
+        p->tick();
         QCOMPARE(w->playhead(), 698);
     }
 

@@ -9,17 +9,23 @@ PlaybackController::PlaybackController(QObject *parent) : QObject(parent)
     m_elapsed.start();
 }
 
+void PlaybackController::setClock(Clock clock)
+{
+    m_now = std::move(clock);
+    m_clock.start(m_current, now());
+}
+
 void PlaybackController::setFps(Rational fps)
 {
     m_clock.setFps(fps);
-    m_clock.start(m_current, m_elapsed.elapsed());
+    m_clock.start(m_current, now());
 }
 
 void PlaybackController::setSpeedQuarters(int quarters)
 {
     if (quarters == m_clock.speedQuarters())
         return;
-    m_clock.setSpeedQuarters(quarters, m_current, m_elapsed.elapsed());
+    m_clock.setSpeedQuarters(quarters, m_current, now());
     if (m_timer.isActive())
         m_timer.setInterval(tickInterval());
     Q_EMIT speedChanged(quarters);
@@ -28,7 +34,7 @@ void PlaybackController::setSpeedQuarters(int quarters)
 void PlaybackController::setLoop(int first, int end)
 {
     m_clock.setLoop(first, end);
-    m_clock.start(m_current, m_elapsed.elapsed());
+    m_clock.start(m_current, now());
 }
 
 void PlaybackController::play(int fromFrame)
@@ -36,7 +42,7 @@ void PlaybackController::play(int fromFrame)
     m_current = fromFrame;
     if (!m_clock.isLooping() && fromFrame >= m_length - 1)
         m_current = 0; // at the end: play from the start
-    m_clock.start(m_current, m_elapsed.elapsed());
+    m_clock.start(m_current, now());
     m_timer.start(tickInterval());
     Q_EMIT playingChanged(true);
     if (m_current != fromFrame)
@@ -61,7 +67,9 @@ void PlaybackController::stop()
 
 void PlaybackController::tick()
 {
-    const qint64 frame = m_clock.frameAt(m_elapsed.elapsed());
+    if (!m_timer.isActive())
+        return;
+    const qint64 frame = m_clock.frameAt(now());
     if (!m_clock.isLooping() && frame >= m_length) {
         m_current = std::max(0, m_length - 1);
         Q_EMIT frameDue(m_current);
