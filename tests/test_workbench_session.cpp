@@ -1,18 +1,22 @@
 // The workbench between sessions and its small courtesies (issue 16): the annotator's name as
 // the author of edits, recent datasets, picking up where the last session stopped, status
 // messages for undo and redo, and shortcuts in tooltips. Settings go to a temporary folder.
+#include "inspectorpanel.h"
 #include "mainwindow.h"
 #include "settingsdialog.h"
 #include "testutil.h"
 #include "timelinewidget.h"
+#include "trainingcurves.h"
 
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
 #include <QProcess>
+#include <QScrollBar>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QStatusBar>
+#include <QTableView>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -183,6 +187,109 @@ private Q_SLOTS:
         QCOMPARE(w.action(QStringLiteral("save"))->toolTip(), QStringLiteral("Save Annotation (%1)").arg(QKeySequence(QKeySequence::Save).toString(QKeySequence::NativeText)));
         QCOMPARE(w.action(QStringLiteral("play"))->toolTip(), QStringLiteral("Play (Space)"));
         QCOMPARE(w.action(QStringLiteral("split"))->toolTip(), QStringLiteral("Split at Playhead (S)"));
+    }
+
+    // Zoomed in, a scroll bar under the timeline says where the view is and moves it.
+    void zoomedTimelineHasAScrollBar()
+    {
+        const QString ds = freshSample(QStringLiteral("scroll"));
+        MainWindow w{QString()};
+        QString error;
+        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
+        QVERIFY(w.selectStream(QStringLiteral("robot_001_left")));
+        w.resize(1400, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        TimelineWidget *t = w.timeline();
+        QScrollBar *bar = w.timelineScrollBar();
+        QVERIFY(bar->isHidden()); // everything in view
+        t->zoomBy(0.25, 350);
+        QVERIFY(!bar->isHidden());
+        QCOMPARE(bar->value(), int(std::lround(t->firstFrame())));
+        QCOMPARE(bar->maximum(), t->length() - int(std::ceil(t->visibleFrames())));
+        QCOMPARE(bar->pageStep(), int(std::ceil(t->visibleFrames())));
+        bar->setValue(bar->maximum()); // dragged to the end: the view shows the last frame
+        QVERIFY(std::abs(t->firstFrame() + t->visibleFrames() - t->length()) < 1.0);
+        t->panBy(-100); // and the bar follows the timeline
+        QCOMPARE(bar->value(), int(std::lround(t->firstFrame())));
+        w.action(QStringLiteral("zoomFit"))->trigger();
+        QVERIFY(bar->isHidden());
+    }
+
+    void trainingCurvesHaveALegend()
+    {
+        TrainingCurves curves;
+        QVERIFY(curves.legendEntries().isEmpty());
+        TrainEpochLine e;
+        e.epoch = 1;
+        e.loss = 3.0;
+        e.trainAccuracy = 20;
+        curves.setHistory({e}, 10);
+        QCOMPARE(curves.legendEntries(), QStringList({QStringLiteral("loss"), QStringLiteral("train acc")}));
+        e.valLoss = 3.2;
+        e.valAccuracy = 18;
+        curves.setHistory({e}, 10);
+        QCOMPARE(curves.legendEntries(), QStringList({QStringLiteral("loss"), QStringLiteral("val loss"), QStringLiteral("train acc"), QStringLiteral("val acc")}));
+        curves.resize(420, 200);
+        const QImage shot = curves.grab().toImage();
+        QVERIFY(!shot.isNull());
+        if (!qEnvironmentVariableIsEmpty("XTAS_SAVE_SHOTS"))
+            shot.save(qEnvironmentVariable("XTAS_SAVE_SHOTS") + QStringLiteral("/curves.png"));
+    }
+
+    // The segment table edits: moving to a row moves the playhead there, a digit relabels that
+    // segment and Delete removes it, as on the timeline.
+    void segmentTableEditsTheRowUnderTheKeys()
+    {
+        const QString ds = freshSample(QStringLiteral("table"));
+        MainWindow w{QString()};
+        QString error;
+        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
+        QVERIFY(w.selectStream(QStringLiteral("robot_001_left")));
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QTableView *table = w.inspector()->table();
+        table->setFocus();
+        QVERIFY(table->hasFocus());
+        const int rowsBefore = int(w.currentEditor()->document().segments.size());
+        QTest::keyClick(table, Qt::Key_Down);
+        QTest::keyClick(table, Qt::Key_Down);
+        const int row = table->currentIndex().row();
+        QVERIFY(row >= 1);
+        const AnnotatedSegment target = w.currentEditor()->document().segments[std::size_t(row)];
+        QCOMPARE(w.playhead(), target.start); // robot_001_left has no frame offset
+        const int label = target.label == 5 ? 6 : 5;
+        QTest::keyClick(table, Qt::Key(Qt::Key_0 + label));
+        QCOMPARE(w.currentEditor()->document().segments[std::size_t(row)].label, label);
+        QTest::keyClick(table, Qt::Key_Delete);
+        QCOMPARE(int(w.currentEditor()->document().segments.size()), rowsBefore - 1);
+        QVERIFY(table->hasFocus()); // still in the table for the next key
+    }
+
+    // Dragging a boundary shows the frame it would start the segment at.
+    void draggedBoundaryMovesTheVideo()
+    {
+        const QString ds = freshSample(QStringLiteral("drag"));
+        MainWindow w{QString()};
+        QString error;
+        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
+        QVERIFY(w.selectStream(QStringLiteral("robot_001_left")));
+        w.resize(1400, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        TimelineWidget *t = w.timeline();
+        const auto segments = w.currentEditor()->document().plainSegments();
+        const Segment s = segments[5];
+        t->zoomBy(0.25, s.start); // wide enough to drag by frames
+        const int y = t->trackRect(0).center().y();
+        const int x = int(std::lround(t->xOfFrame(s.start)));
+        QTest::mousePress(t, Qt::LeftButton, Qt::NoModifier, QPoint(x, y));
+        QTest::mouseMove(t, QPoint(x + 20, y));
+        const int dragged = int(std::lround(t->frameAtX(x + 20)));
+        QVERIFY(dragged > s.start);
+        QCOMPARE(w.playhead(), dragged);
+        QTest::mouseRelease(t, Qt::LeftButton, Qt::NoModifier, QPoint(x + 20, y));
+        QCOMPARE(w.currentEditor()->document().plainSegments()[5].start, dragged);
     }
 
     // A screenshot run reads and writes no session: the user's recent list stays as it was.

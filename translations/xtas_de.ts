@@ -1385,6 +1385,10 @@ Die Annotation von %2 anders beginnen? Die Label-Datei bleibt, wie sie ist; Spei
         <source>Clear Recent Datasets</source>
         <translation>Liste der zuletzt geöffneten Datensätze leeren</translation>
     </message>
+    <message>
+        <source>Timeline position</source>
+        <translation>Position in der Zeitleiste</translation>
+    </message>
 </context>
 <context>
     <name>xtas::NowNextPanel</name>
@@ -1886,6 +1890,22 @@ Die Annotation von %2 anders beginnen? Die Label-Datei bleibt, wie sie ist; Spei
     <message>
         <source>  val acc %1%</source>
         <translation>  Val.-Gen. %1%</translation>
+    </message>
+    <message>
+        <source>loss</source>
+        <translation>Loss</translation>
+    </message>
+    <message>
+        <source>val loss</source>
+        <translation>Val.-Loss</translation>
+    </message>
+    <message>
+        <source>train acc</source>
+        <translation>Train.-Acc</translation>
+    </message>
+    <message>
+        <source>val acc</source>
+        <translation>Val.-Acc</translation>
     </message>
 </context>
 <context>

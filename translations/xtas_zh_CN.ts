@@ -1377,6 +1377,10 @@ Start the annotation of %2 another way? The label file stays as it is; saving wr
         <source>Clear Recent Datasets</source>
         <translation>清除最近的数据集</translation>
     </message>
+    <message>
+        <source>Timeline position</source>
+        <translation>时间轴位置</translation>
+    </message>
 </context>
 <context>
     <name>xtas::NowNextPanel</name>
@@ -1877,6 +1881,22 @@ Start the annotation of %2 another way? The label file stays as it is; saving wr
     <message>
         <source>  val acc %1%</source>
         <translation>  验证准确率 %1%</translation>
+    </message>
+    <message>
+        <source>loss</source>
+        <translation>损失</translation>
+    </message>
+    <message>
+        <source>val loss</source>
+        <translation>验证损失</translation>
+    </message>
+    <message>
+        <source>train acc</source>
+        <translation>训练准确率</translation>
+    </message>
+    <message>
+        <source>val acc</source>
+        <translation>验证准确率</translation>
     </message>
 </context>
 <context>

@@ -3,6 +3,8 @@
 #include "annotation/segmenttrackmodel.h"
 
 #include <QHeaderView>
+#include <QItemSelectionModel>
+#include <QScopedValueRollback>
 #include <QLabel>
 #include <QTableView>
 #include <QTextDocument>
@@ -36,6 +38,12 @@ void InspectorPanel::setModel(SegmentTrackModel *model)
 {
     m_table->setModel(model);
     if (model) {
+        // Moving through the table with the keys moves the playhead too (the edit keys act on the
+        // segment under it); the playhead's own updates of the row do not echo back.
+        connect(m_table->selectionModel(), &QItemSelectionModel::currentRowChanged, this, [this](const QModelIndex &current) {
+            if (!m_settingRow && current.isValid() && m_table->hasFocus())
+                Q_EMIT rowActivated(current.row());
+        });
         m_table->setColumnHidden(SegmentTrackModel::AuthorColumn, true);
         m_table->resizeColumnsToContents();
     }
@@ -58,6 +66,7 @@ void InspectorPanel::setCurrentRow(int row)
     }
     const QModelIndex index = m_table->model()->index(row, SegmentTrackModel::LabelColumn);
     if (m_table->currentIndex().row() != row) {
+        const QScopedValueRollback guard(m_settingRow, true);
         m_table->setCurrentIndex(index);
         m_table->scrollTo(index);
     }

@@ -1,7 +1,8 @@
 #pragma once
 // InspectorPanel: what is under the playhead (the ground-truth segment with its provenance, each
 // view's prediction, confidence and conformal set members with probabilities) above the list of
-// the ground-truth segments. It only reads; a click on a row asks to seek there.
+// the ground-truth segments. It only reads; a click on a row, or moving to it with the keys, asks to
+// seek there (the window's edit keys then act on that segment).
 
 #include <QWidget>
 
@@ -28,6 +29,7 @@ Q_SIGNALS:
 private:
     QLabel *m_summary;
     QTableView *m_table;
+    bool m_settingRow = false;
 };
 
 } // namespace xtas

@@ -22,8 +22,9 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QMenu>
-#include <QSplitter>
+#include <QScrollBar>
 #include <QSettings>
+#include <QSplitter>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QTextBrowser>
@@ -33,6 +34,8 @@
 #include <QUndoGroup>
 #include <QHBoxLayout>
 #include <QVBoxLayout>
+
+#include <cmath>
 
 namespace xtas {
 
@@ -63,6 +66,7 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     m_tree->setUniformRowHeights(true);
     m_tree->header()->setStretchLastSection(true);
     m_tree->header()->setSectionResizeMode(DatasetTreeModel::NameColumn, QHeaderView::ResizeToContents);
+    m_tree->header()->setSectionResizeMode(DatasetTreeModel::FramesColumn, QHeaderView::ResizeToContents);
     m_tree->setAccessibleName(tr("Dataset browser"));
     m_details = new QTextBrowser;
     m_details->setAccessibleName(tr("Stream details"));
@@ -100,6 +104,11 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     centreLayout->setContentsMargins(0, 0, 0, 4);
     centreLayout->addWidget(m_player, 1);
     centreLayout->addWidget(m_timeline);
+    m_timelineScroll = new QScrollBar(Qt::Horizontal);
+    m_timelineScroll->setAccessibleName(tr("Timeline position"));
+    m_timelineScroll->setFocusPolicy(Qt::NoFocus);
+    m_timelineScroll->hide();
+    centreLayout->addWidget(m_timelineScroll);
     m_inspector = new InspectorPanel;
     m_reviewPanel = new ReviewPanel;
     auto *side = new QTabWidget;
@@ -162,6 +171,8 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     connect(m_tree->selectionModel(), &QItemSelectionModel::currentChanged, this, &MainWindow::showSelection);
     connect(m_tree, &QTreeView::activated, this, [this] { m_timeline->setFocus(); }); // Enter: start annotating
     connect(m_timeline, &TimelineWidget::seekRequested, this, &MainWindow::seek);
+    connect(m_timeline, &TimelineWidget::viewChanged, this, &MainWindow::syncTimelineScroll);
+    connect(m_timelineScroll, &QScrollBar::valueChanged, this, [this](int first) { m_timeline->setFirstFrame(first); });
     connect(m_timeline, &TimelineWidget::boundaryMoved, this, [this](int boundary, int frame) {
         if (AnnotationEditor *e = currentEditor())
             reportEdit(e->moveBoundary(boundary, frame));
@@ -224,6 +235,19 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
 }
 
 MainWindow::~MainWindow() = default;
+
+void MainWindow::syncTimelineScroll()
+{
+    // In whole frames; hidden while everything is in view.
+    const int visible = int(std::ceil(m_timeline->visibleFrames()));
+    const int hidden = std::max(0, m_timeline->length() - visible);
+    const QSignalBlocker block(m_timelineScroll);
+    m_timelineScroll->setRange(0, hidden);
+    m_timelineScroll->setPageStep(std::max(1, visible));
+    m_timelineScroll->setSingleStep(std::max(1, visible / 20));
+    m_timelineScroll->setValue(int(std::lround(m_timeline->firstFrame())));
+    m_timelineScroll->setVisible(hidden > 0);
+}
 
 AnnotationEditor *MainWindow::currentEditor() const { return m_workspace->openEditor(m_stream); }
 

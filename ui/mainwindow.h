@@ -25,6 +25,7 @@
 
 class QComboBox;
 class QHBoxLayout;
+class QScrollBar;
 class QLabel;
 class QTextBrowser;
 class QTimer;
@@ -131,6 +132,7 @@ public:
 
     QTreeView *browser() const { return m_tree; }
     TimelineWidget *timeline() const { return m_timeline; }
+    QScrollBar *timelineScrollBar() const { return m_timelineScroll; }
     VideoPanel *videoPanel() const { return m_video; }
     InspectorPanel *inspector() const { return m_inspector; }
     PlaybackController *playback() const { return m_playback; }
@@ -290,6 +292,8 @@ private:
     JobsPanel *m_jobsPanel = nullptr;
     QMenu *m_splitMenu = nullptr;
     QMenu *m_recentMenu = nullptr;
+    QScrollBar *m_timelineScroll = nullptr; // shown while the timeline is zoomed in
+    void syncTimelineScroll();
     bool m_recordSession = true;
     void rebuildRecentMenu();
     void saveSettings();

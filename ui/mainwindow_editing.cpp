@@ -3,6 +3,7 @@
 #include "mainwindow.h"
 
 #include "datasettreemodel.h"
+#include "inspectorpanel.h"
 #include "labelpalette.h"
 #include "playbackcontroller.h"
 #include "timelinewidget.h"
@@ -16,6 +17,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QStatusBar>
+#include <QTableView>
 #include <QTimer>
 #include <QUndoGroup>
 
@@ -102,6 +104,12 @@ void MainWindow::createActions()
                     [this] { deleteCurrent(); });
     for (int d = 0; d <= 9; ++d) // relabel by class number: "4", or "1" "2" typed quickly for 12
         addPlayerAction(nullptr, QStringLiteral("digit%1").arg(d), tr("Label %1").arg(d), {QKeySequence(Qt::Key_0 + d)}, [this, d] { typeDigit(d); });
+    // The segment table edits too: the row under the playhead is the one the keys act on.
+    for (const QString &name : {QStringLiteral("relabel"), QStringLiteral("split"), QStringLiteral("mergeNext"),
+                                QStringLiteral("mergePrevious"), QStringLiteral("delete")})
+        m_inspector->table()->addAction(action(name));
+    for (int d = 0; d <= 9; ++d)
+        m_inspector->table()->addAction(action(QStringLiteral("digit%1").arg(d)));
 
     QMenu *play = menuBar()->addMenu(tr("&Playback"));
     addPlayerAction(play, QStringLiteral("play"), tr("Play"), {QKeySequence(Qt::Key_Space)}, [this] { togglePlay(); });

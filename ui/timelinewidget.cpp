@@ -162,6 +162,18 @@ void TimelineWidget::panBy(double pixels)
     update();
 }
 
+double TimelineWidget::visibleFrames() const { return std::max(1, width() - kNameWidth) * m_fpp; }
+
+void TimelineWidget::setFirstFrame(double frame)
+{
+    if (frame == m_first)
+        return;
+    m_first = frame;
+    clampView();
+    Q_EMIT viewChanged();
+    update();
+}
+
 int TimelineWidget::trackHeight(int row) const
 {
     if (row == 0)
@@ -490,7 +502,11 @@ void TimelineWidget::mouseMoveEvent(QMouseEvent *event)
         const auto &segs = m_gt->document().segments;
         const int lo = segs[std::size_t(m_dragBoundary - 1)].start + 1;
         const int hi = segs[std::size_t(m_dragBoundary)].end - 1;
-        m_dragFrame = std::clamp(int(std::lround(frameAtX(x))) - m_gtOffset, lo, hi);
+        const int frame = std::clamp(int(std::lround(frameAtX(x))) - m_gtOffset, lo, hi);
+        if (frame != m_dragFrame) {
+            m_dragFrame = frame;
+            Q_EMIT seekRequested(frame + m_gtOffset); // the views show the frame the boundary would start
+        }
         update();
         return;
     }
@@ -544,10 +560,12 @@ void TimelineWidget::resizeEvent(QResizeEvent *event)
 {
     // Keep the zoom level but never show past the end.
     const bool fitted = m_first == 0 && std::abs(m_fpp * std::max(1, event->oldSize().width() - kNameWidth) - std::max(1, m_length)) < 1.0;
-    if (fitted)
+    if (fitted) {
         fitAll();
-    else
+    } else {
         clampView();
+        Q_EMIT viewChanged();
+    }
     QWidget::resizeEvent(event);
 }
 

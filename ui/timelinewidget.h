@@ -68,6 +68,9 @@ public:
     void zoomOut() { zoomBy(2.0, m_playhead); }
     void fitAll();
     void panBy(double pixels);
+    // Frames the plot shows at the current zoom, and scrolling to a first frame (clamped).
+    double visibleFrames() const;
+    void setFirstFrame(double frame);
     void setFollowPlayhead(bool follow) { m_follow = follow; }
 
     // Geometry, public for tests and for the owner's hit tests.

@@ -3,6 +3,8 @@
 #include <QPainter>
 #include <QPainterPath>
 
+#include <algorithm>
+
 namespace xtas {
 
 TrainingCurves::TrainingCurves(QWidget *parent) : QWidget(parent)
@@ -16,6 +18,28 @@ void TrainingCurves::setHistory(const std::vector<TrainEpochLine> &history, int 
     m_history = history;
     m_epochs = epochs;
     update();
+}
+
+std::vector<TrainingCurves::Series> TrainingCurves::series() const
+{
+    // Validation curves only when the run validates (xtas train --val).
+    const bool validated = std::any_of(m_history.begin(), m_history.end(), [](const TrainEpochLine &e) { return e.valAccuracy || e.valLoss; });
+    std::vector<Series> out{{tr("loss"), QColor(200, 60, 40), false, [](const TrainEpochLine &e) { return std::optional<double>(e.loss); }}};
+    if (validated)
+        out.push_back({tr("val loss"), QColor(230, 140, 40), false, [](const TrainEpochLine &e) { return e.valLoss; }});
+    out.push_back({tr("train acc"), QColor(40, 110, 200), true, [](const TrainEpochLine &e) { return std::optional<double>(e.trainAccuracy); }});
+    if (validated)
+        out.push_back({tr("val acc"), QColor(40, 160, 90), true, [](const TrainEpochLine &e) { return e.valAccuracy; }});
+    return out;
+}
+
+QStringList TrainingCurves::legendEntries() const
+{
+    QStringList names;
+    if (!m_history.empty())
+        for (const Series &s : series())
+            names << s.name;
+    return names;
 }
 
 void TrainingCurves::paintEvent(QPaintEvent *)
@@ -53,10 +77,29 @@ void TrainingCurves::paintEvent(QPaintEvent *)
         p.setPen(QPen(color, 1.6));
         p.drawPath(path);
     };
-    curve(QColor(200, 60, 40), [&](const TrainEpochLine &e) { return std::optional<double>(yLoss(e.loss)); });
-    curve(QColor(230, 140, 40), [&](const TrainEpochLine &e) { return e.valLoss ? std::optional<double>(yLoss(*e.valLoss)) : std::nullopt; });
-    curve(QColor(40, 110, 200), [&](const TrainEpochLine &e) { return std::optional<double>(yAcc(e.trainAccuracy)); });
-    curve(QColor(40, 160, 90), [&](const TrainEpochLine &e) { return e.valAccuracy ? std::optional<double>(yAcc(*e.valAccuracy)) : std::nullopt; });
+    const std::vector<Series> drawn = series();
+    for (const Series &c : drawn)
+        curve(c.color, [&](const TrainEpochLine &e) {
+            const std::optional<double> v = c.value(e);
+            return v ? std::optional<double>(c.accuracy ? yAcc(*v) : yLoss(*v)) : std::nullopt;
+        });
+    // The legend: a line in each curve's colour and its name, along the bottom of the plot.
+    const QFontMetrics fm(font());
+    int lx = plot.left() + 6;
+    const int ly = plot.bottom() - fm.height() / 2 - 4;
+    int legendWidth = 0;
+    for (const Series &c : drawn)
+        legendWidth += 18 + fm.horizontalAdvance(c.name) + 12;
+    QColor behind = palette().color(QPalette::Base);
+    behind.setAlpha(210); // the curves stay visible under it, the names readable
+    p.fillRect(QRect(lx - 4, ly - fm.height() / 2 - 2, legendWidth, fm.height() + 4), behind);
+    for (const Series &c : drawn) {
+        p.setPen(QPen(c.color, 2));
+        p.drawLine(QPointF(lx, ly), QPointF(lx + 14, ly));
+        p.setPen(palette().color(QPalette::WindowText));
+        p.drawText(QPoint(lx + 18, ly + fm.ascent() / 2 - 1), c.name);
+        lx += 18 + fm.horizontalAdvance(c.name) + 12;
+    }
     p.setPen(palette().color(QPalette::WindowText));
     p.drawText(QRect(0, plot.top() - 6, 40, 14), Qt::AlignRight, QString::number(maxLoss, 'g', 3));
     p.drawText(QRect(0, plot.bottom() - 8, 40, 14), Qt::AlignRight, QStringLiteral("0"));

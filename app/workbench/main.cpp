@@ -8,6 +8,7 @@
 #include <QCommandLineParser>
 #include <QLibraryInfo>
 #include <QLocale>
+#include <QScreen>
 #include <QSettings>
 #include <QTranslator>
 #include <QDir>
@@ -137,6 +138,11 @@ int main(int argc, char **argv)
         }
         return 0;
     }
-    window.show();
+    // 1600x900 with its frame does not fit a laptop screen (1366x768): fill the screen instead.
+    const QSize screen = window.screen() ? window.screen()->availableGeometry().size() : QSize();
+    if (screen.isValid() && (screen.width() < 1700 || screen.height() < 1000))
+        window.showMaximized();
+    else
+        window.show();
     return app.exec();
 }
