@@ -23,17 +23,31 @@ using namespace xtas;
 
 namespace {
 
-// Answers every question the window asks with `answer`, and counts them.
+// Answers every question the window asks with `answer` (a question with named answers with
+// `choice`, -1 the button that chooses none), and counts them.
 struct ScriptedPrompt {
     QMessageBox::StandardButton answer = QMessageBox::Cancel;
+    int choice = -1;
     int asked = 0;
     QString lastText;
+    QStringList lastAnswers;
+    QString lastNone;
     MainWindow::Prompt fn()
     {
         return [this](const QString &, const QString &text, QMessageBox::StandardButtons) {
             ++asked;
             lastText = text;
             return answer;
+        };
+    }
+    MainWindow::Choice choiceFn()
+    {
+        return [this](const QString &, const QString &text, const QStringList &answers, const QString &none) {
+            ++asked;
+            lastText = text;
+            lastAnswers = answers;
+            lastNone = none;
+            return choice;
         };
     }
 };
@@ -52,6 +66,7 @@ private:
     {
         auto w = std::make_unique<MainWindow>(QString(), nullptr, RecoveryStore(m_recovery));
         w->setPrompt(m_prompt.fn());
+        w->setChoice(m_prompt.choiceFn());
         QString error;
         if (!w->openDataset(m_sample, &error, true))
             qWarning("%s", qPrintable(error));
@@ -328,10 +343,13 @@ private Q_SLOTS:
             w->hide(); // destroyed without closeEvent: as a crash would leave it
         }
         QVERIFY(QFileInfo::exists(recoveryFile));
-        m_prompt.answer = QMessageBox::Yes;
+        m_prompt.choice = 0;
         auto w = openWindow(QStringLiteral("robot_002_left"));
         QCOMPARE(m_prompt.asked, 1);
         QVERIFY(m_prompt.lastText.contains(QStringLiteral("robot_002_left")));
+        // Buttons that say what they do.
+        QCOMPARE(m_prompt.lastAnswers, QStringList({QStringLiteral("Recover"), QStringLiteral("Discard")}));
+        QCOMPARE(m_prompt.lastNone, QStringLiteral("Later"));
         QCOMPARE(segmentsOf(*w), edited);
         QVERIFY(w->currentEditor()->isModified()); // recovered, not yet saved
         w->action(QStringLiteral("undo"))->trigger(); // recovery is one undo step
@@ -339,7 +357,7 @@ private Q_SLOTS:
         w->action(QStringLiteral("redo"))->trigger();
         w->action(QStringLiteral("save"))->trigger();
         QVERIFY(!QFileInfo::exists(recoveryFile)); // saved: nothing left to recover
-        // "Later" (Cancel) keeps an autosave from an earlier session, even through autosaves.
+        // "Later" keeps an autosave from an earlier session, even through autosaves.
         w->seek(300);
         w->action(QStringLiteral("split"))->trigger();
         w->autosaveNow();
@@ -349,14 +367,14 @@ private Q_SLOTS:
         w.reset(); // another crash
         {
             m_prompt = ScriptedPrompt();
-            m_prompt.answer = QMessageBox::Cancel;
+            m_prompt.choice = -1; // Later
             auto later = openWindow(QStringLiteral("robot_002_left"));
             QCOMPARE(m_prompt.asked, 1);
             later->autosaveNow(); // clean editor: the earlier session's file is not its to remove
             QCOMPARE(xtas::test::readFile(recoveryFile), pending);
         }
         m_prompt = ScriptedPrompt();
-        m_prompt.answer = QMessageBox::Yes;
+        m_prompt.choice = 0; // Recover
         w = openWindow(QStringLiteral("robot_002_left"));
         QCOMPARE(m_prompt.asked, 1);
         w->action(QStringLiteral("save"))->trigger();
@@ -369,7 +387,7 @@ private Q_SLOTS:
         w->setPrompt([](const QString &, const QString &, QMessageBox::StandardButtons) { return QMessageBox::Cancel; });
         w.reset();
         m_prompt = ScriptedPrompt();
-        m_prompt.answer = QMessageBox::No;
+        m_prompt.choice = 1; // Discard
         auto w2 = openWindow(QStringLiteral("robot_002_left"));
         QCOMPARE(m_prompt.asked, 1);
         QCOMPARE(segmentsOf(*w2), edited);

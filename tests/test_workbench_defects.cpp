@@ -283,7 +283,7 @@ private Q_SLOTS:
         MainWindow window{QString()};
         QStringList offered;
         QString question;
-        window.setChoice([&](const QString &, const QString &text, const QStringList &answers) {
+        window.setChoice([&](const QString &, const QString &text, const QStringList &answers, const QString &) {
             offered = answers;
             question = text;
             for (int i = 0; i < answers.size(); ++i)

@@ -1003,12 +1003,6 @@ In die Ground Truth übernehmen?</translation>
         </translation>
     </message>
     <message>
-        <source>Unsaved changes to %1 were autosaved at %2 but never saved (the workbench closed unexpectedly).
-Recover them? (No discards the autosave; Cancel keeps it for later.)</source>
-        <translation>Ungespeicherte Änderungen an %1 wurden um %2 automatisch gesichert, aber nie gespeichert (die Workbench wurde unerwartet beendet).
-Wiederherstellen? (Nein verwirft die Sicherung; Abbrechen behält sie für später.)</translation>
-    </message>
-    <message>
         <source>Live</source>
         <translation>Live</translation>
     </message>
@@ -1388,6 +1382,22 @@ Die Annotation von %2 anders beginnen? Die Label-Datei bleibt, wie sie ist; Spei
     <message>
         <source>Timeline position</source>
         <translation>Position in der Zeitleiste</translation>
+    </message>
+    <message>
+        <source>Unsaved changes to %1 were autosaved at %2 but never saved (the workbench closed unexpectedly).</source>
+        <translation>Ungespeicherte Änderungen an %1 wurden um %2 automatisch gesichert, aber nie gespeichert (die Workbench wurde unerwartet beendet).</translation>
+    </message>
+    <message>
+        <source>Recover</source>
+        <translation>Wiederherstellen</translation>
+    </message>
+    <message>
+        <source>Discard</source>
+        <translation>Verwerfen</translation>
+    </message>
+    <message>
+        <source>Later</source>
+        <translation>Später</translation>
     </message>
 </context>
 <context>

@@ -998,12 +998,6 @@ Write them into the ground truth?</source>
         </translation>
     </message>
     <message>
-        <source>Unsaved changes to %1 were autosaved at %2 but never saved (the workbench closed unexpectedly).
-Recover them? (No discards the autosave; Cancel keeps it for later.)</source>
-        <translation>%1 的未保存更改已于 %2 自动保存，但从未正式保存（工作台意外关闭）。
-要恢复吗？（“否”丢弃自动保存；“取消”保留以后再决定。）</translation>
-    </message>
-    <message>
         <source>Live</source>
         <translation>实时</translation>
     </message>
@@ -1380,6 +1374,22 @@ Start the annotation of %2 another way? The label file stays as it is; saving wr
     <message>
         <source>Timeline position</source>
         <translation>时间轴位置</translation>
+    </message>
+    <message>
+        <source>Unsaved changes to %1 were autosaved at %2 but never saved (the workbench closed unexpectedly).</source>
+        <translation>%1 的未保存更改已于 %2 自动保存，但从未正式保存（工作台意外关闭）。</translation>
+    </message>
+    <message>
+        <source>Recover</source>
+        <translation>恢复</translation>
+    </message>
+    <message>
+        <source>Discard</source>
+        <translation>丢弃</translation>
+    </message>
+    <message>
+        <source>Later</source>
+        <translation>稍后</translation>
     </message>
 </context>
 <context>

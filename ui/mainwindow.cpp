@@ -48,12 +48,14 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     m_prompt = [this](const QString &title, const QString &text, QMessageBox::StandardButtons buttons) {
         return QMessageBox::question(this, title, text, buttons);
     };
-    m_choose = [this](const QString &title, const QString &text, const QStringList &answers) {
+    m_choose = [this](const QString &title, const QString &text, const QStringList &answers, const QString &none) {
         QMessageBox box(QMessageBox::Question, title, text, QMessageBox::NoButton, this);
         std::vector<QAbstractButton *> buttons;
         for (const QString &a : answers)
             buttons.push_back(box.addButton(a, QMessageBox::AcceptRole));
-        box.addButton(QMessageBox::Cancel);
+        if (!buttons.empty())
+            box.setDefaultButton(qobject_cast<QPushButton *>(buttons.front()));
+        box.setEscapeButton(none.isEmpty() ? box.addButton(QMessageBox::Cancel) : box.addButton(none, QMessageBox::RejectRole));
         box.exec();
         const auto it = std::find(buttons.begin(), buttons.end(), box.clickedButton());
         return it == buttons.end() ? -1 : int(it - buttons.begin());
@@ -544,7 +546,7 @@ Expected<AnnotationEditor *> MainWindow::offerFreshStart(const QString &stream, 
     const int chosen = m_choose(tr("The label file cannot be used"),
                                 tr("%1\n\nStart the annotation of %2 another way? The label file stays as it is; saving writes "
                                    "annotations/%2.json.").arg(why, stream),
-                                answers);
+                                answers, QString());
     if (chosen < 0 || chosen >= int(starts.size()))
         return makeError(why);
     // An empty track is no undo step and nothing unsaved: the editor starts on it as it is.

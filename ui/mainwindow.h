@@ -71,8 +71,9 @@ public:
     bool loadSuggestions(const QString &file, QString *error = nullptr, bool quiet = false);
 
     void setPrompt(Prompt prompt) { m_prompt = std::move(prompt); }
-    // A question with named answers (buttons that say what they do): the index chosen, -1 for none.
-    using Choice = std::function<int(const QString &title, const QString &text, const QStringList &answers)>;
+    // A question with named answers (buttons that say what they do): the index chosen, -1 for the
+    // button that chooses none (`none`, e.g. "Later"; empty: Cancel) or Escape.
+    using Choice = std::function<int(const QString &title, const QString &text, const QStringList &answers, const QString &none)>;
     void setChoice(Choice choice) { m_choose = std::move(choice); }
 
     // Model in the loop. The model bundle used for inference (default: the dataset's models/).

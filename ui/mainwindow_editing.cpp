@@ -405,15 +405,14 @@ void MainWindow::offerRecovery(AnnotationEditor *editor)
     if (!found->has_value())
         return;
     const RecoveredDocument &r = **found;
-    const QMessageBox::StandardButton answer =
-        m_prompt(tr("Recover unsaved changes"),
-                 tr("Unsaved changes to %1 were autosaved at %2 but never saved (the workbench closed unexpectedly).\n"
-                    "Recover them? (No discards the autosave; Cancel keeps it for later.)")
-                     .arg(editor->stream(), QLocale().toString(r.written.toLocalTime(), QLocale::ShortFormat)),
-                 QMessageBox::Yes | QMessageBox::No | QMessageBox::Cancel);
-    if (answer == QMessageBox::Yes)
+    // Buttons that say what they do; Later (and Escape) keeps the autosave for the next open.
+    const int answer = m_choose(tr("Recover unsaved changes"),
+                                tr("Unsaved changes to %1 were autosaved at %2 but never saved (the workbench closed unexpectedly).")
+                                    .arg(editor->stream(), QLocale().toString(r.written.toLocalTime(), QLocale::ShortFormat)),
+                                {tr("Recover"), tr("Discard")}, tr("Later"));
+    if (answer == 0)
         reportEdit(editor->replace(r.document, tr("Recover autosaved changes")));
-    else if (answer == QMessageBox::No)
+    else if (answer == 1)
         m_workspace->discardRecovery(editor->stream());
 }
 
