@@ -22,7 +22,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 
-# Project-wide rules (DESIGN.md): torch headers use `slots`, so Qt keywords stay off everywhere.
+# Project-wide rules (docs/architecture.md): torch headers use `slots`, so Qt keywords stay off everywhere.
 add_compile_definitions(QT_NO_KEYWORDS QT_NO_URL_CAST_FROM_STRING QT_NO_CAST_TO_ASCII)
 set(XTAS_WARNING_FLAGS -Wall -Wextra -Wpedantic)
 if(XTAS_WARNINGS_AS_ERRORS)

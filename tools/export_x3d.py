@@ -62,7 +62,7 @@ def write_atomically(path, write):
 def main():
     ap = argparse.ArgumentParser(description="Export X3D-M blocks[0..4] + global average pooling to TorchScript for xtas extract.")
     ap.add_argument("--out", default="x3d_m.pt", help="TorchScript file to write (default x3d_m.pt); the JSON goes beside it")
-    ap.add_argument("--crop", type=int, default=224, help="spatial size traced and recorded (224, or 256 as SPEC.md allows)")
+    ap.add_argument("--crop", type=int, default=224, help="spatial size traced and recorded (224, or 256 as docs/method.md allows)")
     ap.add_argument("--short-side", type=int, default=256, help="short side before the centre crop, recorded in the JSON (256)")
     ap.add_argument("--weights", help="a local X3D_M.pyth instead of downloading it")
     args = ap.parse_args()
