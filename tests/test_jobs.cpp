@@ -9,12 +9,15 @@
 #include "synth/synthesizer.h"
 #include "testutil.h"
 
-#include <QElapsedTimer>
+#include <QDeadlineTimer>
+#include <QSemaphore>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QThread>
 #include <QtTest>
+
+#include <signal.h>
 
 using namespace xtas;
 
@@ -40,33 +43,50 @@ private Q_SLOTS:
         QVERIFY(Synthesizer(c).run(m_dataset).ok());
     }
 
+    // The work is held until this thread's event loop has turned 5 times (5 ms timer ticks) beside
+    // it, so it cannot get on unless the loop kept going while it ran, however fast the machine;
+    // then it runs until cancelled, polling the flag as real work does.
     void threadJobReportsProgressAndCancelsWithoutStalling()
     {
-        std::atomic<int> steps{0};
-        ThreadJob job(QStringLiteral("busy"), [&steps](const JobContext &context) {
-            for (int i = 0; i < 100000 && !context.cancelled(); ++i) {
-                QThread::msleep(2); // stands in for a forward pass
-                ++steps;
-                if (i % 10 == 0)
-                    context.progress(i / 1000.0, QStringLiteral("step %1").arg(i));
+        QSemaphore turns; // one per tick of this thread's timer since the job started
+        QThread *gui = QThread::currentThread();
+        ThreadJob job(QStringLiteral("busy"), [&turns, gui](const JobContext &context) {
+            if (QThread::currentThread() == gui)
+                return QStringLiteral("the work ran on the thread that started it");
+            context.progress(0.01, QStringLiteral("step 1"));
+            const QDeadlineTimer giveUp(60000); // only a thread that never turns its loop gets here
+            while (!turns.tryAcquire(5, 10)) { // stands in for a forward pass
+                if (context.cancelled() || giveUp.hasExpired())
+                    return QStringLiteral("the event loop did not turn while the work ran");
             }
+            context.progress(0.02, QStringLiteral("step 2"));
+            while (!context.cancelled())
+                QThread::msleep(1);
             return QString();
         });
         QSignalSpy finished(&job, &Job::finished);
+        int ticks = 0;
+        QTimer tick;
+        connect(&tick, &QTimer::timeout, [&] {
+            ++ticks;
+            turns.release();
+        });
         job.start();
         QCOMPARE(job.state(), Job::State::Running);
-        const auto running = xtas::test::measureResponsiveness([&] { return steps.load() > 100; }, 10000);
-        QVERIFY(job.progress() > 0);
-        QVERIFY(job.statusText().startsWith(QStringLiteral("step")));
+        tick.start(5);
+        const auto running = xtas::test::measureResponsiveness([&] { return job.statusText() == QLatin1String("step 2") || job.isFinished(); }, 60000);
+        tick.stop();
+        QVERIFY2(job.state() == Job::State::Running, qPrintable(job.error()));
+        // Past its gate: the loop turned 5 times while the work ran, and its reports arrived.
+        QCOMPARE(job.statusText(), QStringLiteral("step 2"));
+        QCOMPARE(job.progress(), 0.02);
+        QVERIFY2(ticks >= 5, qPrintable(QString::number(ticks)));
         job.cancel();
-        const auto cancelling = xtas::test::measureResponsiveness([&] { return !finished.isEmpty(); }, 10000);
+        const auto cancelling = xtas::test::measureResponsiveness([&] { return !finished.isEmpty(); }, 60000);
         QCOMPARE(finished.count(), 1);
         QCOMPARE(job.state(), Job::State::Cancelled);
         qInfo("GUI-thread event loop while the job ran %lld ms: %d ticks, longest gap %lld ms; while cancelling: longest gap %lld ms",
               running.elapsedMs, running.ticks, running.longestGapMs, cancelling.longestGapMs);
-        // The loop kept turning while the work ran (>= 200 ms of 2 ms steps); blocked, it would
-        // have seen one tick.
-        QVERIFY2(running.ticks >= 5, qPrintable(QString::number(running.ticks)));
     }
 
     void threadJobFailureCarriesItsError()
@@ -113,6 +133,24 @@ private Q_SLOTS:
         QSignalSpy epochs(&job, &TrainJob::epochFinished);
         QSignalSpy finished(&job, &Job::finished);
         job.start();
+        QCOMPARE(job.state(), Job::State::Running);
+        // The child is held (SIGSTOP) while this thread's event loop turns 5 times (5 ms timer
+        // ticks): it cannot end meanwhile, so the loop went on beside it however fast it trains.
+        const QProcess *child = job.findChild<QProcess *>();
+        QVERIFY(child && child->processId() > 0);
+        const pid_t pid = pid_t(child->processId());
+        QCOMPARE(::kill(pid, SIGSTOP), 0);
+        int heldTicks = 0;
+        {
+            QTimer tick;
+            connect(&tick, &QTimer::timeout, [&heldTicks] { ++heldTicks; });
+            tick.start(5);
+            QTRY_VERIFY_WITH_TIMEOUT(heldTicks >= 5 || job.isFinished(), 60000);
+        }
+        const bool ranBeside = finished.isEmpty() && job.state() == Job::State::Running;
+        QCOMPARE(::kill(pid, SIGCONT), 0);
+        QVERIFY2(ranBeside, qPrintable(job.log().join(QLatin1Char('\n'))));
+        QVERIFY2(heldTicks >= 5, qPrintable(QString::number(heldTicks))); // the child process never held the loop
         const auto loop = xtas::test::measureResponsiveness([&] { return !finished.isEmpty(); }, 120000);
         QVERIFY2(!finished.isEmpty(), qPrintable(job.log().join(QLatin1Char('\n'))));
         QVERIFY2(job.state() == Job::State::Succeeded, qPrintable(job.log().join(QLatin1Char('\n'))));
@@ -124,7 +162,6 @@ private Q_SLOTS:
         QVERIFY(QFileInfo::exists(out + QStringLiteral("/model.json")));
         QVERIFY(job.log().front().startsWith(QStringLiteral("$ ")));
         qInfo("GUI-thread event loop during the training job (%lld ms): %d ticks, longest gap %lld ms", loop.elapsedMs, loop.ticks, loop.longestGapMs);
-        QVERIFY(loop.ticks >= 5); // the child process never held the loop
     }
 
     void trainJobCancelsAndReportsErrors()
@@ -165,16 +202,25 @@ private Q_SLOTS:
         QVERIFY2(missing.error().contains(QStringLiteral("could not be started")), qPrintable(missing.error()));
     }
 
+    // Each compute job's work is held until the test lets it end, so a second compute job started
+    // beside it would be seen running, however long the machine takes for anything else.
     void queueRunsOneJobPerLane()
     {
-        JobQueue queue;
-        std::atomic<int> running{0}, maxRunning{0};
-        const auto work = [&](const JobContext &) {
-            maxRunning = std::max(maxRunning.load(), ++running);
-            QThread::msleep(30);
+        std::atomic<int> entered{0}, running{0}, maxRunning{0};
+        QSemaphore release; // one permit lets one held work end
+        const auto work = [&](const JobContext &context) {
+            ++entered;
+            const int now = ++running;
+            for (int seen = maxRunning.load(); now > seen && !maxRunning.compare_exchange_weak(seen, now);) {
+            }
+            const QDeadlineTimer giveUp(60000); // a failed test lets go of nothing
+            bool released = false;
+            while (!(released = release.tryAcquire(1, 10)) && !context.cancelled() && !giveUp.hasExpired()) {
+            }
             --running;
-            return QString();
+            return released ? QString() : QStringLiteral("never let go");
         };
+        JobQueue queue; // after what its jobs' work uses: its jobs end before that goes
         QList<Job *> jobs;
         for (int i = 0; i < 3; ++i) {
             jobs << new ThreadJob(QStringLiteral("job %1").arg(i), work);
@@ -184,15 +230,29 @@ private Q_SLOTS:
         QCOMPARE(jobs[1]->state(), Job::State::Queued);
         jobs[2]->cancel(); // a queued job cancels at once
         QCOMPARE(jobs[2]->state(), Job::State::Cancelled);
-        // The other lane is free: a child process starts beside the running compute job.
+        QTRY_COMPARE_WITH_TIMEOUT(entered.load(), 1, 60000); // job 0's work, held
+        // The other lane is free: a child process starts beside the running compute job and runs
+        // to its end while job 0 is held; job 1 waits its turn all along.
         auto *child = new ProcessJob(QStringLiteral("version"), QStringLiteral(XTAS_BIN), {QStringLiteral("--version")});
         queue.enqueue(child);
         QCOMPARE(child->state(), Job::State::Running);
         QCOMPARE(jobs[0]->state(), Job::State::Running);
-        QTRY_VERIFY_WITH_TIMEOUT(queue.unfinished().isEmpty(), 10000);
-        QCOMPARE(maxRunning.load(), 1);
+        QTRY_VERIFY_WITH_TIMEOUT(child->isFinished(), 60000);
         QCOMPARE(child->state(), Job::State::Succeeded);
         QVERIFY(child->log().join(QLatin1Char('\n')).contains(QStringLiteral("xtas ")));
+        QCOMPARE(jobs[1]->state(), Job::State::Queued);
+        QCOMPARE(jobs[0]->state(), Job::State::Running);
+        QCOMPARE(entered.load(), 1);
+        QCOMPARE(running.load(), 1);
+        release.release(); // job 0 ends; job 1 starts after it
+        QTRY_VERIFY_WITH_TIMEOUT(jobs[0]->isFinished(), 60000);
+        QCOMPARE(jobs[0]->state(), Job::State::Succeeded);
+        QCOMPARE(jobs[1]->state(), Job::State::Running);
+        QTRY_COMPARE_WITH_TIMEOUT(entered.load(), 2, 60000); // job 1's work, held
+        QCOMPARE(running.load(), 1);
+        release.release();
+        QTRY_VERIFY_WITH_TIMEOUT(queue.unfinished().isEmpty(), 60000);
+        QCOMPARE(maxRunning.load(), 1);
         QCOMPARE(jobs[1]->state(), Job::State::Succeeded);
         queue.clearFinished();
         QTRY_COMPARE(queue.jobs().size(), 0);

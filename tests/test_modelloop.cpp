@@ -6,6 +6,7 @@
 #include "ml/backboneprobe.h"
 #include "jobs/jobqueue.h"
 #include "jobs/processjob.h"
+#include "jobs/threadjob.h"
 #include "jobspanel.h"
 #include "mainwindow.h"
 #include "reviewpanel.h"
@@ -17,17 +18,22 @@
 #include "videopanel.h"
 
 #include <QComboBox>
-#include <QElapsedTimer>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QLineEdit>
 #include <QListWidget>
 #include <QPlainTextEdit>
+#include <QSemaphore>
 #include <QSpinBox>
 #include <QTabWidget>
 #include <QTemporaryDir>
+#include <QThread>
+#include <QTimer>
 #include <QtTest>
+
+#include <atomic>
+#include <memory>
 
 using namespace xtas;
 
@@ -86,13 +92,35 @@ private Q_SLOTS:
     {
         auto w = openWindow();
         QVERIFY(w->modelBundle().endsWith(QStringLiteral("models/toycar-small"))); // the dataset's own model
+        // The work is held at its first progress report (model loaded, no stream done) until this
+        // thread's event loop has turned 3 times (5 ms timer ticks) beside it: it can only finish if
+        // it is computed off the GUI thread, however fast the machine infers.
+        struct Gate {
+            QSemaphore turns;
+            std::atomic<int> state{0}; // 1 held and let go, -1 reported from the GUI thread, -2 the loop never turned
+        };
+        const auto gate = std::make_shared<Gate>(); // shared: the work may outlive a failed test
+        ThreadJob::setProgressHookForTests([gate, gui = QThread::currentThread()] {
+            if (gate->state.load() != 0)
+                return;
+            if (QThread::currentThread() == gui)
+                gate->state = -1;
+            else
+                gate->state = gate->turns.tryAcquire(3, 60000) ? 1 : -2;
+        });
         Job *job = w->runInference(w->currentDemonstrationStreams());
+        ThreadJob::setProgressHookForTests({}); // for this job only
         QVERIFY(job);
+        QCOMPARE(job->state(), Job::State::Running);
+        QTimer tick;
+        connect(&tick, &QTimer::timeout, [gate] { gate->turns.release(); });
+        tick.start(5);
         const auto loop = xtas::test::measureResponsiveness([job] { return job->isFinished(); }, 60000);
+        tick.stop();
         QCOMPARE(job->state(), Job::State::Succeeded);
         qInfo("GUI-thread event loop during inference on a demonstration (%lld ms): %d ticks, longest gap %lld ms",
               loop.elapsedMs, loop.ticks, loop.longestGapMs);
-        QVERIFY(loop.ticks >= 3); // computed off the GUI thread
+        QCOMPARE(gate->state.load(), 1); // computed off the GUI thread, which kept turning meanwhile
         QStringList names;
         for (const TimelineTrack &t : w->timeline()->tracks())
             names << t.name;

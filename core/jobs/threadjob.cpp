@@ -5,10 +5,25 @@
 
 namespace xtas {
 
+namespace {
+std::function<void()> &progressHook()
+{
+    static std::function<void()> hook;
+    return hook;
+}
+} // namespace
+
+void ThreadJob::setProgressHookForTests(std::function<void()> hook)
+{
+    progressHook() = std::move(hook);
+}
+
 // Delivered through the application object, which outlives every job, to the GUI thread, where
 // the QPointer (made on the GUI thread while the job was alive) says whether the job still exists.
 void JobContext::progress(double fraction, const QString &status) const
 {
+    if (m_progressHook)
+        m_progressHook();
     QMetaObject::invokeMethod(QCoreApplication::instance(), [job = m_job, fraction, status] {
         if (job)
             job->setProgress(fraction, status);
@@ -59,6 +74,7 @@ void ThreadJob::run()
     JobContext context;
     context.m_job = this;
     context.m_cancel = m_cancel;
+    context.m_progressHook = progressHook(); // read here, on the starting thread, never by the work
     auto result = std::make_shared<QString>();
     m_thread = QThread::create([work = m_work, context, result] { *result = work(context); });
     connect(m_thread, &QThread::finished, this, [this, result] {

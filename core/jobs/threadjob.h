@@ -29,6 +29,7 @@ private:
     friend class ThreadJob;
     QPointer<ThreadJob> m_job;
     std::shared_ptr<std::atomic<bool>> m_cancel;
+    std::function<void()> m_progressHook;
 };
 
 class ThreadJob : public Job {
@@ -43,6 +44,11 @@ public:
     std::shared_ptr<std::atomic<bool>> cancelFlag() const { return m_cancel; }
     // Sets the work of a job made without one (so the work can capture cancelFlag()).
     void setWork(Work work) { m_work = std::move(work); }
+    // For tests only: jobs started from now on call `hook` on their worker thread each time the
+    // work reports progress, before the report is posted, so a test can hold a job's work part-way
+    // (a job it did not make itself) and watch the GUI thread meanwhile. Set and cleared on the
+    // thread that starts jobs; empty (the default): no hook.
+    static void setProgressHookForTests(std::function<void()> hook);
 
 protected:
     void run() override;
