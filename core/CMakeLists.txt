@@ -31,6 +31,7 @@ add_library(xtas_core STATIC
   jobs/job.h jobs/job.cpp
   jobs/threadjob.h jobs/threadjob.cpp
   jobs/processjob.h jobs/processjob.cpp
+  jobs/trainprogress.h jobs/trainprogress.cpp
   jobs/jobqueue.h jobs/jobqueue.cpp
   app/workbenchsettings.h app/workbenchsettings.cpp
   eval/metrics.h eval/metrics.cpp

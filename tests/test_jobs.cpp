@@ -101,22 +101,50 @@ private Q_SLOTS:
         QVERIFY(job.log().contains(job.error()));
     }
 
-    void parsesTrainEpochLines()
+    // The progress protocol (jobs/trainprogress.h): what one end writes the other reads back.
+    void trainProgressLinesRoundTrip()
     {
-        auto e = parseTrainEpochLine(QStringLiteral("epoch 3/40 loss 4.2479 train_acc 46.72 lr 4.52e-04 val_loss 3.1 val_acc 51.5 val_edit 40.2 val_f1_50 30.1 seconds 11.0 eta 1301"));
-        QVERIFY(e);
-        QCOMPARE(e->epoch, 3);
-        QCOMPARE(e->epochs, 40);
-        QCOMPARE(e->loss, 4.2479);
-        QCOMPARE(e->trainAccuracy, 46.72);
-        QCOMPARE(*e->valAccuracy, 51.5);
-        QCOMPARE(*e->valF1, 30.1);
-        QCOMPARE(e->etaSeconds, 1301.0);
-        auto noVal = parseTrainEpochLine(QStringLiteral("epoch 1/2 loss 7.7 train_acc 4.6 lr 1e-4 seconds 0.2 eta 1"));
-        QVERIFY(noVal && !noVal->valLoss);
-        QVERIFY(!parseTrainEpochLine(QStringLiteral("xtas train: mstcnpp on robot_train (2 streams)")));
-        QVERIFY(!parseTrainEpochLine(QStringLiteral("epoch x/2 loss 1")));
-        QVERIFY(!parseTrainEpochLine(QStringLiteral("epoch 1/2 loss nan? train_acc")));
+        TrainEpochLine e;
+        e.epoch = 3;
+        e.epochs = 40;
+        e.loss = 4.2479;
+        e.trainAccuracy = 46.72;
+        e.learningRate = 4.52e-4;
+        e.valLoss = 3.1;
+        e.valAccuracy = 51.5;
+        e.valEdit = 40.2;
+        e.valF1 = 30.1;
+        e.seconds = 11.0;
+        e.etaSeconds = 1301;
+        const QString json = QString::fromUtf8(trainProgressJson(e));
+        QVERIFY(!json.contains(QLatin1Char('\n')));
+        auto back = parseTrainProgress(json);
+        QVERIFY(back);
+        QCOMPARE(back->epoch, 3);
+        QCOMPARE(back->epochs, 40);
+        QCOMPARE(back->loss, 4.2479);
+        QCOMPARE(back->trainAccuracy, 46.72);
+        QCOMPARE(back->learningRate, 4.52e-4);
+        QCOMPARE(*back->valAccuracy, 51.5);
+        QCOMPARE(*back->valF1, 30.1);
+        QCOMPARE(back->etaSeconds, 1301.0);
+        QCOMPARE(trainProgressText(e), QStringLiteral("epoch 3/40 loss 4.2479 train_acc 46.72 lr 4.52e-04 val_loss 3.1000 val_acc 51.50 "
+                                                      "val_edit 40.20 val_f1_50 30.10 seconds 11.0 eta 1301"));
+        e.valLoss = e.valAccuracy = e.valEdit = e.valF1 = std::nullopt;
+        auto noVal = parseTrainProgress(QString::fromUtf8(trainProgressJson(e)));
+        QVERIFY(noVal && !noVal->valLoss && !noVal->valAccuracy);
+        QVERIFY(!trainProgressText(e).contains(QStringLiteral("val_")));
+        // Everything else is no progress.
+        for (const char *line : {"xtas train: mstcnpp on robot_train (2 streams)", "epoch 1/2 loss 7.7 train_acc 4.6", "{", "[]",
+                                 R"({"event":"start","epoch":1,"epochs":2})",
+                                 R"({"event":"epoch","epoch":3,"epochs":2,"loss":1,"train_acc":1,"lr":1,"seconds":1,"eta":1})",
+                                 R"({"event":"epoch","epoch":1.5,"epochs":2,"loss":1,"train_acc":1,"lr":1,"seconds":1,"eta":1})",
+                                 R"({"event":"epoch","epoch":1,"epochs":2,"loss":-1,"train_acc":1,"lr":1,"seconds":1,"eta":1})",
+                                 R"({"event":"epoch","epoch":1,"epochs":2,"train_acc":1,"lr":1,"seconds":1,"eta":1})",
+                                 R"({"event":"epoch","epoch":1,"epochs":2,"loss":"1","train_acc":1,"lr":1,"seconds":1,"eta":1})",
+                                 R"({"event":"epoch","epoch":1,"epochs":2,"loss":1,"train_acc":1,"lr":1,"seconds":1,"eta":1,"val":{"acc":1}})"})
+            QVERIFY2(!parseTrainProgress(QString::fromUtf8(line)), line);
+        QVERIFY(parseTrainProgress(QStringLiteral(R"({"event":"epoch","epoch":1,"epochs":2,"loss":1,"train_acc":1,"lr":1,"seconds":1,"eta":1})")));
     }
 
     // The real child process, to the end: epochs parsed, bundle written.

@@ -3,6 +3,7 @@
 #include "commands.h"
 
 #include "data/dataset.h"
+#include "jobs/trainprogress.h"
 #include "ml/trainer.h"
 
 #include <QElapsedTimer>
@@ -41,6 +42,8 @@ int runTrain(const QStringList &args)
         {QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")},
         {QStringLiteral("out"), QStringLiteral("Bundle folder to write."), QStringLiteral("BUNDLE")},
         {QStringLiteral("resume"), QStringLiteral("Continue the interrupted run in --out.")},
+        {QStringLiteral("progress"), QStringLiteral("Per-epoch lines on stderr: text (default) or json (one JSON object per line,\n"
+                                                    "for programs; the fields are in docs/architecture.md)."), QStringLiteral("FORMAT")},
         deviceOption(),
     };
     parser.addOptions(options);
@@ -51,6 +54,9 @@ int runTrain(const QStringList &args)
     if (auto code = applyDevice(parser, QStringLiteral("train")))
         return *code;
 
+    const QString progressFormat = parser.value(QStringLiteral("progress")).isEmpty() ? QStringLiteral("text") : parser.value(QStringLiteral("progress"));
+    if (progressFormat != QLatin1String("text") && progressFormat != QLatin1String("json"))
+        return usageError(parser, QStringLiteral("train"), QStringLiteral("--progress: expected text or json"));
     const QString arch = parser.value(QStringLiteral("arch")).isEmpty() ? QStringLiteral("mstcnpp") : parser.value(QStringLiteral("arch"));
     if (!ModelConfig::architectures().contains(arch))
         return usageError(parser, QStringLiteral("train"), QStringLiteral("--arch: expected one of %1").arg(ModelConfig::architectures().join(QStringLiteral(", "))));
@@ -127,17 +133,22 @@ int runTrain(const QStringList &args)
         if (firstEpoch < 0)
             firstEpoch = p.epoch - 1;
         const double perEpoch = timer.elapsed() / 1000.0 / double(p.epoch - firstEpoch);
-        // One line per epoch, "key value" pairs: readable, and parsed by the workbench's job panel.
-        QString line = QStringLiteral("epoch %1/%2 loss %3 train_acc %4 lr %5")
-                           .arg(p.epoch).arg(p.epochs).arg(p.record->trainLoss, 0, 'f', 4)
-                           .arg(p.record->trainAccuracy, 0, 'f', 2).arg(p.record->learningRate, 0, 'e', 2);
+        TrainEpochLine e;
+        e.epoch = p.epoch;
+        e.epochs = p.epochs;
+        e.loss = p.record->trainLoss;
+        e.trainAccuracy = p.record->trainAccuracy;
+        e.learningRate = p.record->learningRate;
+        e.seconds = p.record->seconds;
+        e.etaSeconds = perEpoch * (p.epochs - p.epoch);
         if (p.record->validation) {
             const QJsonObject &v = *p.record->validation;
-            line += QStringLiteral(" val_loss %1 val_acc %2 val_edit %3 val_f1_50 %4")
-                        .arg(v.value(QStringLiteral("loss")).toDouble(), 0, 'f', 4).arg(v.value(QStringLiteral("acc")).toDouble(), 0, 'f', 2)
-                        .arg(v.value(QStringLiteral("edit")).toDouble(), 0, 'f', 2).arg(v.value(QStringLiteral("f1_50")).toDouble(), 0, 'f', 2);
+            e.valLoss = v.value(QStringLiteral("loss")).toDouble();
+            e.valAccuracy = v.value(QStringLiteral("acc")).toDouble();
+            e.valEdit = v.value(QStringLiteral("edit")).toDouble();
+            e.valF1 = v.value(QStringLiteral("f1_50")).toDouble();
         }
-        line += QStringLiteral(" seconds %1 eta %2").arg(p.record->seconds, 0, 'f', 1).arg(perEpoch * (p.epochs - p.epoch), 0, 'f', 0);
+        const QString line = progressFormat == QLatin1String("json") ? QString::fromUtf8(trainProgressJson(e)) : trainProgressText(e);
         err() << line << "\n";
         err().flush();
     };

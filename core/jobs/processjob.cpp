@@ -101,45 +101,24 @@ void ProcessJob::cancel()
     });
 }
 
-std::optional<TrainEpochLine> parseTrainEpochLine(const QString &line)
+namespace {
+// The job reads the JSON progress lines (jobs/trainprogress.h), so it asks for them.
+QStringList withJsonProgress(QStringList arguments)
 {
-    const QStringList t = line.split(QLatin1Char(' '), Qt::SkipEmptyParts);
-    if (t.size() < 2 || t[0] != QLatin1String("epoch") || t.size() % 2 != 0)
-        return std::nullopt;
-    TrainEpochLine out;
-    const QStringList ep = t[1].split(QLatin1Char('/'));
-    bool ok1 = false, ok2 = false;
-    if (ep.size() != 2 || (out.epoch = ep[0].toInt(&ok1), out.epochs = ep[1].toInt(&ok2), !ok1 || !ok2))
-        return std::nullopt;
-    bool sawLoss = false;
-    for (int i = 2; i + 1 < t.size(); i += 2) {
-        bool ok = false;
-        const double v = t[i + 1].toDouble(&ok);
-        if (!ok)
-            return std::nullopt;
-        const QString &k = t[i];
-        if (k == QLatin1String("loss")) { out.loss = v; sawLoss = true; }
-        else if (k == QLatin1String("train_acc")) out.trainAccuracy = v;
-        else if (k == QLatin1String("val_loss")) out.valLoss = v;
-        else if (k == QLatin1String("val_acc")) out.valAccuracy = v;
-        else if (k == QLatin1String("val_edit")) out.valEdit = v;
-        else if (k == QLatin1String("val_f1_50")) out.valF1 = v;
-        else if (k == QLatin1String("seconds")) out.seconds = v;
-        else if (k == QLatin1String("eta")) out.etaSeconds = v;
-    }
-    if (!sawLoss)
-        return std::nullopt;
-    return out;
+    if (!arguments.contains(QStringLiteral("--progress")))
+        arguments << QStringLiteral("--progress") << QStringLiteral("json");
+    return arguments;
 }
+} // namespace
 
 TrainJob::TrainJob(QString title, QString program, QStringList arguments, QString outBundle, QObject *parent)
-    : ProcessJob(std::move(title), std::move(program), std::move(arguments), parent), m_outBundle(std::move(outBundle))
+    : ProcessJob(std::move(title), std::move(program), withJsonProgress(std::move(arguments)), parent), m_outBundle(std::move(outBundle))
 {
 }
 
 void TrainJob::onLine(const QString &line)
 {
-    const std::optional<TrainEpochLine> e = parseTrainEpochLine(line);
+    const std::optional<TrainEpochLine> e = parseTrainProgress(line);
     if (!e)
         return;
     m_history.push_back(*e);

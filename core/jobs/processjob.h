@@ -6,6 +6,7 @@
 // TrainJob parses `xtas train`'s per-epoch lines into a history for the curves.
 
 #include "jobs/job.h"
+#include "jobs/trainprogress.h"
 
 #include <QProcess>
 
@@ -41,23 +42,11 @@ private:
     int m_killAfterMs = 10000;
 };
 
-// One "epoch E/N loss X train_acc X lr X [val_loss X val_acc X val_edit X val_f1_50 X] seconds X
-// eta X" line of `xtas train`.
-struct TrainEpochLine {
-    int epoch = 0;
-    int epochs = 0;
-    double loss = 0;
-    double trainAccuracy = 0;
-    std::optional<double> valLoss, valAccuracy, valEdit, valF1;
-    double seconds = 0;
-    double etaSeconds = 0;
-};
-std::optional<TrainEpochLine> parseTrainEpochLine(const QString &line);
-
 class TrainJob : public ProcessJob {
     Q_OBJECT
 public:
-    // `outBundle`: the --out folder, offered for inference on success.
+    // `outBundle`: the --out folder, offered for inference on success. Runs `xtas train` with
+    // `--progress json` (added unless the arguments choose) and reads its epoch lines.
     TrainJob(QString title, QString program, QStringList arguments, QString outBundle, QObject *parent = nullptr);
     const std::vector<TrainEpochLine> &history() const { return m_history; }
     QString outBundle() const { return m_outBundle; }
