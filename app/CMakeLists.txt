@@ -21,7 +21,7 @@ add_executable(xtas
   xtas/cmd_exchange.cpp
   xtas/cmd_agree.cpp
 )
-target_link_libraries(xtas PRIVATE xtas_ml)
+target_link_libraries(xtas PRIVATE xtas_ml xtas_synth)
 target_compile_definitions(xtas PRIVATE XTAS_VERSION="${PROJECT_VERSION}")
 target_compile_options(xtas PRIVATE ${XTAS_WARNING_FLAGS})
 

@@ -53,11 +53,6 @@ add_library(xtas_core STATIC
   media/videoprobe.h media/videoprobe.cpp
   media/videoframereader.h media/videoframereader.cpp
   media/clipsampler.h media/clipsampler.cpp
-  synth/synthconfig.h synth/synthconfig.cpp
-  synth/taskgrammar.h synth/taskgrammar.cpp
-  synth/featuregenerator.h synth/featuregenerator.cpp
-  synth/scenerenderer.h synth/scenerenderer.cpp
-  synth/synthesizer.h synth/synthesizer.cpp
   intent/durationmodel.h intent/durationmodel.cpp
   intent/mistake.h intent/mistake.cpp
   intent/taskmodel.h intent/taskmodel.cpp intent/tasklearner.cpp
@@ -76,6 +71,19 @@ target_include_directories(xtas_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(xtas_core PUBLIC Qt6::Core Qt6::Gui Qt6::Network PRIVATE ${OpenCV_LIBS} Eigen3::Eigen)
 target_include_directories(xtas_core PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(xtas_core PRIVATE ${XTAS_WARNING_FLAGS})
+
+# xtas_synth: the synthetic dataset generator (task grammar, features, OpenCV-drawn videos). Its
+# own target, so the workbench and the other tools do not link the renderer.
+add_library(xtas_synth STATIC
+  synth/synthconfig.h synth/synthconfig.cpp
+  synth/taskgrammar.h synth/taskgrammar.cpp
+  synth/featuregenerator.h synth/featuregenerator.cpp
+  synth/scenerenderer.h synth/scenerenderer.cpp
+  synth/synthesizer.h synth/synthesizer.cpp
+)
+target_link_libraries(xtas_synth PUBLIC xtas_core PRIVATE ${OpenCV_LIBS} Eigen3::Eigen)
+target_include_directories(xtas_synth PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(xtas_synth PRIVATE ${XTAS_WARNING_FLAGS})
 
 # xtas_ml: LibTorch models, loss, training, inference. The only target that sees torch headers;
 # its public headers (modelconfig, trainrecipe, modelbundle, trainingset, trainer, segmenter) are

@@ -5,7 +5,8 @@ get_filename_component(XTAS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
 function(xtas_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES} testutil.h scriptedserver.h)
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} Qt6::Test)
+  # Many tests generate their data with the synthetic generator.
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} xtas_synth Qt6::Test)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE ${XTAS_WARNING_FLAGS})
   target_compile_definitions(${name} PRIVATE

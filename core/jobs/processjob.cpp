@@ -61,7 +61,7 @@ void ProcessJob::readLines(QProcess::ProcessChannel channel)
         partial.remove(0, newline + 1);
         if (line.isEmpty())
             continue;
-        appendLog(line);
+        appendLog(logLine(line));
         // xtas prints its errors as "xtas COMMAND: message".
         if (channel == QProcess::StandardError && line.startsWith(QLatin1String("xtas ")) && line.contains(QLatin1String(": ")))
             m_lastError = line;
@@ -77,7 +77,7 @@ void ProcessJob::flushPartialLines()
         m_partial[c].clear();
         if (line.isEmpty())
             continue;
-        appendLog(line);
+        appendLog(logLine(line));
         if (c == 1 && line.startsWith(QLatin1String("xtas ")) && line.contains(QLatin1String(": ")))
             m_lastError = line;
         onLine(line);
@@ -114,6 +114,12 @@ QStringList withJsonProgress(QStringList arguments)
 TrainJob::TrainJob(QString title, QString program, QStringList arguments, QString outBundle, QObject *parent)
     : ProcessJob(std::move(title), std::move(program), withJsonProgress(std::move(arguments)), parent), m_outBundle(std::move(outBundle))
 {
+}
+
+QString TrainJob::logLine(const QString &line) const
+{
+    const std::optional<TrainEpochLine> e = parseTrainProgress(line);
+    return e ? trainProgressText(*e) : line;
 }
 
 void TrainJob::onLine(const QString &line)

@@ -27,6 +27,8 @@ public:
 protected:
     void run() override;
     virtual void onLine(const QString &line) { Q_UNUSED(line); }
+    // What the log shows of an output line (the line itself unless a job reads it for people).
+    virtual QString logLine(const QString &line) const { return line; }
 
 private:
     void readLines(QProcess::ProcessChannel channel);
@@ -56,6 +58,7 @@ Q_SIGNALS:
 
 protected:
     void onLine(const QString &line) override;
+    QString logLine(const QString &line) const override; // epoch lines as text, not JSON
 
 private:
     QString m_outBundle;
