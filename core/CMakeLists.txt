@@ -25,15 +25,15 @@ add_library(xtas_core STATIC
   annotation/annotationeditor.h annotation/annotationeditor.cpp
   annotation/recoverystore.h annotation/recoverystore.cpp
   annotation/playbackclock.h annotation/playbackclock.cpp
-  annotation/streamoverlay.h annotation/streamoverlay.cpp
+  review/streamoverlay.h review/streamoverlay.cpp
   annotation/annotationworkspace.h annotation/annotationworkspace.cpp
-  annotation/reviewqueue.h annotation/reviewqueue.cpp
+  review/reviewqueue.h review/reviewqueue.cpp
   jobs/job.h jobs/job.cpp
   jobs/threadjob.h jobs/threadjob.cpp
   jobs/processjob.h jobs/processjob.cpp
   jobs/trainprogress.h jobs/trainprogress.cpp
   jobs/jobqueue.h jobs/jobqueue.cpp
-  app/workbenchsettings.h app/workbenchsettings.cpp
+  settings/workbenchsettings.h settings/workbenchsettings.cpp
   eval/metrics.h eval/metrics.cpp
   eval/folderscoring.h eval/folderscoring.cpp
   eval/agreement.h eval/agreement.cpp

@@ -1,5 +1,5 @@
 // annotations/review.json: the decisions of the review queue.
-#include "annotation/reviewqueue.h"
+#include "review/reviewqueue.h"
 #include "fuzzinput.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size)

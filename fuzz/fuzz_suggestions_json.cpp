@@ -1,5 +1,5 @@
 // suggestions.json of xtas vlm.
-#include "annotation/streamoverlay.h"
+#include "review/streamoverlay.h"
 #include "fuzzinput.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size)

@@ -2,7 +2,7 @@
 // loop; a child-process job runs the real `xtas train` to completion, parses its epochs, cancels
 // it (the run keeps its last epoch) and reports a failing run's own error; the queue runs one job
 // per lane; settings round-trip through QSettings.
-#include "app/workbenchsettings.h"
+#include "settings/workbenchsettings.h"
 #include "jobs/jobqueue.h"
 #include "jobs/processjob.h"
 #include "jobs/threadjob.h"

@@ -8,9 +8,9 @@
 // open; unsaved changes are asked about before they could be lost.
 
 #include "annotation/annotationworkspace.h"
-#include "annotation/reviewqueue.h"
-#include "annotation/streamoverlay.h"
-#include "app/workbenchsettings.h"
+#include "review/reviewqueue.h"
+#include "review/streamoverlay.h"
+#include "settings/workbenchsettings.h"
 #include "data/dataset.h"
 #include "intent/anticipation.h"
 #include "intent/mistake.h"

@@ -7,7 +7,7 @@
 // Q ask the VLM, J/K (or Down/Up) next/previous. It only reads the queue; the main window carries
 // out what is asked (undoably).
 
-#include "annotation/reviewqueue.h"
+#include "review/reviewqueue.h"
 #include "data/dataset.h"
 #include "media/videoframereader.h"
 

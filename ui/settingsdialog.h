@@ -2,7 +2,7 @@
 // SettingsDialog: edits WorkbenchSettings (VLM server, threads, autosave, language, annotator). The API key
 // is deliberately not a field: it is read from XTAS_VLM_API_KEY and never stored.
 
-#include "app/workbenchsettings.h"
+#include "settings/workbenchsettings.h"
 
 #include <QDialog>
 

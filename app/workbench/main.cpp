@@ -2,7 +2,7 @@
 #include "mainwindow.h"
 #include "timelinewidget.h"
 
-#include "app/workbenchsettings.h"
+#include "settings/workbenchsettings.h"
 
 #include <QApplication>
 #include <QCommandLineParser>

@@ -1,6 +1,6 @@
 #include "intent/mistakerun.h"
 
-#include "annotation/streamoverlay.h"
+#include "review/streamoverlay.h"
 #include "common/atomicfile.h"
 
 #include <QDir>

@@ -10,7 +10,7 @@
 #include "intent/mistakedetector.h"
 #include "intent/mistakeevaluation.h"
 #include "intent/taskmodel.h"
-#include "annotation/streamoverlay.h"
+#include "review/streamoverlay.h"
 
 #include <optional>
 #include <vector>

@@ -1,6 +1,6 @@
 #include "interchange/streamtracks.h"
 
-#include "annotation/streamoverlay.h"
+#include "review/streamoverlay.h"
 #include "common/textio.h"
 #include "interchange/eaffile.h"
 #include "data/annotationdocument.h"

@@ -4,7 +4,7 @@
 
 #include "common/expected.h"
 #include "data/dataset.h"
-#include "annotation/streamoverlay.h"
+#include "review/streamoverlay.h"
 #include "intent/mistake.h"
 #include "interchange/labeltrack.h"
 #include "interchange/segmenttables.h"

@@ -3,7 +3,7 @@
 // give the workbench's overlay (prediction, calibrated confidence, conformal sets, flags).
 // Plain C++ API (torch stays in segmenter.cpp); call it from a worker thread.
 
-#include "annotation/streamoverlay.h"
+#include "review/streamoverlay.h"
 #include "data/dataset.h"
 #include "ml/segmenter.h"
 #include "uncertainty/conformal.h"

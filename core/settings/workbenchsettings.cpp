@@ -1,4 +1,4 @@
-#include "app/workbenchsettings.h"
+#include "settings/workbenchsettings.h"
 
 namespace xtas {
 

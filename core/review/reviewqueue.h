@@ -6,7 +6,7 @@
 // Decisions are kept per dataset in annotations/review.json (atomically), so a review can stop
 // and go on later.
 
-#include "annotation/streamoverlay.h"
+#include "review/streamoverlay.h"
 #include "common/expected.h"
 #include "intent/mistake.h"
 #include "vlm/acceptance.h"

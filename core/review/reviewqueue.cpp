@@ -1,4 +1,4 @@
-#include "annotation/reviewqueue.h"
+#include "review/reviewqueue.h"
 
 #include "common/atomicfile.h"
 #include "common/textio.h"

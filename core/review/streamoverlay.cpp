@@ -1,4 +1,4 @@
-#include "annotation/streamoverlay.h"
+#include "review/streamoverlay.h"
 
 #include "common/textio.h"
 #include "data/finitecheck.h"
