@@ -334,6 +334,8 @@ private Q_SLOTS:
         QCOMPARE(formatFrameTime(30, {15, 1}), QStringLiteral("00:02.000"));
         QCOMPARE(formatFrameTime(30000, {30000, 1001}), QStringLiteral("16:41.000"));
         QCOMPARE(formatFrameTime(15 * 3725, {15, 1}), QStringLiteral("1:02:05.000"));
+        QCOMPARE(formatFrameTime(-3, {15, 1}), QStringLiteral("-00:00.200")); // not "00:00.-200"
+        QCOMPARE(formatFrameTime(-15 * 61, {15, 1}), QStringLiteral("-01:01.000"));
     }
 
     void predictionFolderLoadsAsOverlay()

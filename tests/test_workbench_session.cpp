@@ -17,6 +17,8 @@
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QTableView>
+#include <QToolButton>
+#include <QTreeView>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -290,6 +292,29 @@ private Q_SLOTS:
         QCOMPARE(w.playhead(), dragged);
         QTest::mouseRelease(t, Qt::LeftButton, Qt::NoModifier, QPoint(x + 20, y));
         QCOMPARE(w.currentEditor()->document().plainSegments()[5].start, dragged);
+    }
+
+    // At 1366x768 (the window maximised to about 1366x730) no panel collapses and no transport
+    // button is squeezed below its text; the position is in the status bar, whole.
+    void smallScreenKeepsEveryPanelUsable()
+    {
+        const QString ds = freshSample(QStringLiteral("small"));
+        MainWindow w{QString()};
+        QString error;
+        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
+        QVERIFY(w.selectStream(QStringLiteral("robot_001_right")));
+        w.resize(1366, 730);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY2(w.browser()->width() >= 240, qPrintable(QString::number(w.browser()->width())));
+        QVERIFY2(w.inspector()->width() >= 280, qPrintable(QString::number(w.inspector()->width())));
+        for (const QToolButton *b : w.findChildren<QToolButton *>())
+            if (b->isVisible() && b->defaultAction() && !b->defaultAction()->iconText().isEmpty())
+                QVERIFY2(b->width() >= b->minimumSizeHint().width(), qPrintable(b->defaultAction()->iconText()));
+        bool positionInStatusBar = false;
+        for (const QLabel *l : w.statusBar()->findChildren<QLabel *>())
+            positionInStatusBar |= l->text().startsWith(QStringLiteral("frame 0 / ")) && l->width() >= l->sizeHint().width();
+        QVERIFY(positionInStatusBar);
     }
 
     // A screenshot run reads and writes no session: the user's recent list stays as it was.

@@ -115,7 +115,7 @@
     </message>
     <message>
         <source>%1 of %2 views annotated</source>
-        <translation>%1 von %2 Ansichten annotiert</translation>
+        <translation>%1/%2 Ansichten annotiert</translation>
     </message>
     <message>
         <source>%1, modified</source>

@@ -62,6 +62,13 @@ void DatasetTreeModel::setDataset(const Dataset &dataset)
     }
 }
 
+QVariant DatasetTreeModel::data(const QModelIndex &index, int role) const
+{
+    if (role == Qt::ToolTipRole && !QStandardItemModel::data(index, Qt::ToolTipRole).isValid())
+        return QStandardItemModel::data(index, Qt::DisplayRole);
+    return QStandardItemModel::data(index, role);
+}
+
 bool DatasetTreeModel::setStreamStatus(const QString &name, const QString &status, bool modified)
 {
     const QModelIndexList hits = match(index(0, 0), StreamNameRole, name, 1, Qt::MatchExactly | Qt::MatchRecursive);

@@ -21,6 +21,8 @@ public:
     bool setStreamStatus(const QString &name, const QString &status, bool modified);
 
     static QString statusText(AnnotationStatus status);
+    // Every cell's tooltip is its whole text: a narrow browser elides names and states.
+    QVariant data(const QModelIndex &index, int role = Qt::DisplayRole) const override;
 };
 
 } // namespace xtas

@@ -26,6 +26,7 @@
 #include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
+#include <QTabBar>
 #include <QTabWidget>
 #include <QTextBrowser>
 #include <QTimer>
@@ -66,6 +67,8 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     m_tree->setModel(m_model);
     m_tree->setEditTriggers(QAbstractItemView::NoEditTriggers);
     m_tree->setUniformRowHeights(true);
+    // Names and frames whole; the status takes what is left and elides (every cell's tooltip is
+    // its whole text).
     m_tree->header()->setStretchLastSection(true);
     m_tree->header()->setSectionResizeMode(DatasetTreeModel::NameColumn, QHeaderView::ResizeToContents);
     m_tree->header()->setSectionResizeMode(DatasetTreeModel::FramesColumn, QHeaderView::ResizeToContents);
@@ -87,6 +90,7 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     m_position = new QLabel;
     m_position->setAccessibleName(tr("Position"));
     m_position->setTextInteractionFlags(Qt::TextSelectableByMouse);
+
     m_speed = new QComboBox;
     for (int q : PlaybackClock::kSpeedQuarters)
         m_speed->addItem(QStringLiteral("%1x").arg(q / 4.0), q);
@@ -126,6 +130,12 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     main->setStretchFactor(1, 1);
     main->setStretchFactor(2, 0);
     main->setSizes({360, 900, 340});
+    // No panel collapses or is squeezed to nothing on a small screen (1366x768): the side panels
+    // keep a usable width and scroll, the views give way.
+    main->setChildrenCollapsible(false);
+    left->setMinimumWidth(240);
+    side->setMinimumWidth(300);
+    side->tabBar()->setUsesScrollButtons(true); // long tab names (de) must not widen the panel
     setCentralWidget(main);
     m_status = new QLabel;
     statusBar()->addWidget(m_status, 1);
@@ -163,7 +173,7 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     }
     m_transport->addWidget(m_speed);
     m_transport->addStretch(1);
-    m_transport->addWidget(m_position);
+    statusBar()->addPermanentWidget(m_position); // the whole width of the window, never cut
     // Every shortcut in its action's tooltip (menus show them; buttons and toolbars do not).
     for (QAction *a : findChildren<QAction *>())
         if (!a->shortcut().isEmpty())

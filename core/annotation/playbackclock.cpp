@@ -53,6 +53,9 @@ QString formatFrameTime(qint64 frame, Rational fps)
 {
     if (fps.num <= 0 || fps.den <= 0)
         return QStringLiteral("--:--.---");
+    // Before a view's first frame (a later camera's negative frames): the time before it, signed.
+    if (frame < 0)
+        return QLatin1Char('-') + formatFrameTime(-frame, fps);
     const qint64 ms = (frame * fps.den * 1000) / fps.num;
     const qint64 h = ms / 3600000, m = (ms / 60000) % 60, s = (ms / 1000) % 60, milli = ms % 1000;
     const QString tail = QStringLiteral("%1:%2.%3").arg(m, 2, 10, QLatin1Char('0')).arg(s, 2, 10, QLatin1Char('0')).arg(milli, 3, 10, QLatin1Char('0'));
