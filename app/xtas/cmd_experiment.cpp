@@ -14,6 +14,7 @@
 #include <QCoreApplication>
 
 #include <algorithm>
+#include <functional>
 
 namespace xtas::cli {
 
@@ -172,6 +173,49 @@ int submitToSlurm(const ExperimentPlan &plan, const ClusterMode &mode, const QSt
     return 0;
 }
 
+using RunLog = std::function<void(const QString &)>;
+
+// After an experiment's options: --slurm writes (and submits) the scripts, --collect prints the
+// table, --run-index runs one run of the plan, and otherwise every run in order then collect.
+// `runs` says what a local run is ("2 seeds x 3 runs") for its first line.
+template <typename Report>
+int runPlanned(const QCommandLineParser &parser, const QString &cmd, const ExperimentPlan &plan, const ClusterMode &mode, const QStringList &arguments,
+               int threads, int epochs, const QString &runs, const std::function<Expected<void>(int, const RunLog &, const std::atomic<bool> *)> &runOne,
+               const std::function<Expected<Report>(const RunLog &, const std::atomic<bool> *)> &runAll,
+               const std::function<Expected<Report>()> &collect)
+{
+    if (!mode.slurmDir.isEmpty())
+        return submitToSlurm(plan, mode, arguments, threads, cmd);
+    if (mode.collect)
+        return printCollected(collect(), cmd);
+    const int used = setTorchThreads(threads);
+    installInterruptHandler();
+    if (mode.runIndex >= 0) {
+        if (std::size_t(mode.runIndex) >= plan.runs.size())
+            return usageError(parser, cmd, QStringLiteral("--run-index %1: the plan has runs 0 to %2").arg(mode.runIndex).arg(int(plan.runs.size()) - 1));
+        err() << "xtas " << cmd << ": run " << mode.runIndex << " of " << plan.runs.size() << " (" << plan.runs[std::size_t(mode.runIndex)].name
+              << "), " << epochs << " epochs, " << used << " threads on " << computeDevice() << "\n";
+        err().flush();
+        if (auto ok = runOne(mode.runIndex, logLine, &interruptFlag()); !ok) {
+            err() << "xtas " << cmd << ": " << ok.error() << "\n";
+            return interruptFlag().load() ? 130 : 1;
+        }
+        out() << plan.runs[std::size_t(mode.runIndex)].name << ": done\n";
+        out().flush();
+        return 0;
+    }
+    err() << "xtas " << cmd << ": " << runs << ", " << epochs << " epochs, " << used << " threads on " << computeDevice() << "\n";
+    err().flush();
+    auto report = runAll(logLine, &interruptFlag());
+    if (!report) {
+        err() << "xtas " << cmd << ": " << report.error() << "\n";
+        return interruptFlag().load() ? 130 : 1;
+    }
+    out() << report->markdown;
+    out().flush();
+    return 0;
+}
+
 int runTransfer(const QStringList &args)
 {
     QCommandLineParser parser;
@@ -227,37 +271,11 @@ int runTransfer(const QStringList &args)
          {QStringLiteral("device"), computeDevice()}, {QStringLiteral("vlm"), o.vlmEndpoint}, {QStringLiteral("vlm-model"), o.vlmModel}},
         o.outDir);
     o.commandLine = QStringLiteral("xtas ") + arguments.join(QLatin1Char(' '));
-    const ExperimentPlan plan = transferPlan(o);
-    if (!mode.slurmDir.isEmpty())
-        return submitToSlurm(plan, mode, arguments, threads, cmd);
-    if (mode.collect)
-        return printCollected(collectTransferExperiment(o), cmd);
-    const int used = setTorchThreads(threads);
-    installInterruptHandler();
-    if (mode.runIndex >= 0) {
-        if (std::size_t(mode.runIndex) >= plan.runs.size())
-            return usageError(parser, cmd, QStringLiteral("--run-index %1: the plan has runs 0 to %2").arg(mode.runIndex).arg(int(plan.runs.size()) - 1));
-        err() << "xtas " << cmd << ": run " << mode.runIndex << " of " << plan.runs.size() << " (" << plan.runs[std::size_t(mode.runIndex)].name
-              << "), " << o.epochs << " epochs, " << used << " threads on " << computeDevice() << "\n";
-        err().flush();
-        if (auto ok = runTransferRun(o, mode.runIndex, logLine, &interruptFlag()); !ok) {
-            err() << "xtas " << cmd << ": " << ok.error() << "\n";
-            return interruptFlag().load() ? 130 : 1;
-        }
-        out() << plan.runs[std::size_t(mode.runIndex)].name << ": done\n";
-        out().flush();
-        return 0;
-    }
-    err() << "xtas " << cmd << ": " << o.seeds.size() << " seeds x 3 runs, " << o.epochs << " epochs, " << used << " threads on " << computeDevice() << "\n";
-    err().flush();
-    auto report = runTransferExperiment(o, logLine, &interruptFlag());
-    if (!report) {
-        err() << "xtas " << cmd << ": " << report.error() << "\n";
-        return interruptFlag().load() ? 130 : 1;
-    }
-    out() << report->markdown;
-    out().flush();
-    return 0;
+    return runPlanned<TransferReport>(
+        parser, cmd, transferPlan(o), mode, arguments, threads, o.epochs, QStringLiteral("%1 seeds x 3 runs").arg(o.seeds.size()),
+        [&](int i, const RunLog &log, const std::atomic<bool> *cancel) { return runTransferRun(o, i, log, cancel); },
+        [&](const RunLog &log, const std::atomic<bool> *cancel) { return runTransferExperiment(o, log, cancel); },
+        [&] { return collectTransferExperiment(o); });
 }
 
 int runConformalStudy(const QStringList &args)
@@ -352,37 +370,11 @@ int runIntention(const QStringList &args)
         o.outDir);
     o.commandLine = QStringLiteral("xtas ") + arguments.join(QLatin1Char(' '));
     const ExperimentPlan plan = intentionPlan(o);
-    if (!mode.slurmDir.isEmpty())
-        return submitToSlurm(plan, mode, arguments, threads, cmd);
-    if (mode.collect)
-        return printCollected(collectIntentionExperiment(o), cmd);
-    const int used = setTorchThreads(threads);
-    installInterruptHandler();
-    if (mode.runIndex >= 0) {
-        if (std::size_t(mode.runIndex) >= plan.runs.size())
-            return usageError(parser, cmd, QStringLiteral("--run-index %1: the plan has runs 0 to %2").arg(mode.runIndex).arg(int(plan.runs.size()) - 1));
-        err() << "xtas " << cmd << ": run " << mode.runIndex << " of " << plan.runs.size() << " (" << plan.runs[std::size_t(mode.runIndex)].name
-              << "), " << o.epochs << " epochs, " << used << " threads on " << computeDevice() << "\n";
-        err().flush();
-        if (auto ok = runIntentionRun(o, mode.runIndex, logLine, &interruptFlag()); !ok) {
-            err() << "xtas " << cmd << ": " << ok.error() << "\n";
-            return interruptFlag().load() ? 130 : 1;
-        }
-        out() << plan.runs[std::size_t(mode.runIndex)].name << ": done\n";
-        out().flush();
-        return 0;
-    }
-    err() << "xtas " << cmd << ": " << o.seeds.size() << " seeds x " << plan.runs.size() / o.seeds.size() << " runs, " << o.epochs << " epochs, "
-          << used << " threads on " << computeDevice() << "\n";
-    err().flush();
-    auto report = runIntentionExperiment(o, logLine, &interruptFlag());
-    if (!report) {
-        err() << "xtas " << cmd << ": " << report.error() << "\n";
-        return interruptFlag().load() ? 130 : 1;
-    }
-    out() << report->markdown;
-    out().flush();
-    return 0;
+    return runPlanned<IntentionReport>(
+        parser, cmd, plan, mode, arguments, threads, o.epochs, QStringLiteral("%1 seeds x %2 runs").arg(o.seeds.size()).arg(plan.runs.size() / o.seeds.size()),
+        [&](int i, const RunLog &log, const std::atomic<bool> *cancel) { return runIntentionRun(o, i, log, cancel); },
+        [&](const RunLog &log, const std::atomic<bool> *cancel) { return runIntentionExperiment(o, log, cancel); },
+        [&] { return collectIntentionExperiment(o); });
 }
 
 int runMistakesStudy(const QStringList &args)

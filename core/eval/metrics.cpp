@@ -1,5 +1,7 @@
 #include "eval/metrics.h"
 
+#include "common/jsonnumber.h"
+
 #include <algorithm>
 
 namespace xtas {
@@ -121,6 +123,19 @@ QJsonObject SegmentationScores::toJson() const
     return {{QStringLiteral("acc"), accuracy},   {QStringLiteral("edit"), edit},     {QStringLiteral("f1_10"), f1[0]},
             {QStringLiteral("f1_25"), f1[1]},    {QStringLiteral("f1_50"), f1[2]},   {QStringLiteral("videos"), videos},
             {QStringLiteral("frames"), double(frames)}};
+}
+
+SegmentationScores SegmentationScores::fromJson(const QJsonObject &o)
+{
+    SegmentationScores s;
+    s.accuracy = o.value(QStringLiteral("acc")).toDouble();
+    s.edit = o.value(QStringLiteral("edit")).toDouble();
+    s.f1 = {o.value(QStringLiteral("f1_10")).toDouble(), o.value(QStringLiteral("f1_25")).toDouble(), o.value(QStringLiteral("f1_50")).toDouble()};
+    s.videos = o.value(QStringLiteral("videos")).toInt();
+    qint64 frames = 0;
+    if (jsonCount(o.value(QStringLiteral("frames")), &frames)) // 0 unless a count
+        s.frames = frames;
+    return s;
 }
 
 SegmentationScores MetricAccumulator::scores() const

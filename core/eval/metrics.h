@@ -52,6 +52,8 @@ struct SegmentationScores {
     long long frames = 0;
     // {"acc", "edit", "f1_10", "f1_25", "f1_50", "videos", "frames"}, as `xtas score --json` prints.
     QJsonObject toJson() const;
+    // The reverse of toJson (a run record's scores): missing or odd values read as 0.
+    static SegmentationScores fromJson(const QJsonObject &o);
 };
 
 // Adds videos one at a time, then reports the dataset scores.

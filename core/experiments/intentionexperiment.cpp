@@ -2,7 +2,6 @@
 
 #include "common/atomicfile.h"
 #include "common/chart.h"
-#include "common/jsonnumber.h"
 #include "common/textio.h"
 #include "data/dataset.h"
 #include "eval/seedstats.h"
@@ -62,17 +61,6 @@ double at(const QJsonObject &o, const QStringList &path)
     for (const QString &k : path)
         v = v.toObject().value(k);
     return v.toDouble();
-}
-
-SegmentationScores scoresFromJson(const QJsonObject &o)
-{
-    SegmentationScores s;
-    s.accuracy = o.value(QStringLiteral("acc")).toDouble();
-    s.edit = o.value(QStringLiteral("edit")).toDouble();
-    s.f1 = {o.value(QStringLiteral("f1_10")).toDouble(), o.value(QStringLiteral("f1_25")).toDouble(), o.value(QStringLiteral("f1_50")).toDouble()};
-    s.videos = o.value(QStringLiteral("videos")).toInt();
-    (void)jsonCount(o.value(QStringLiteral("frames")), &s.frames); // 0 unless a count
-    return s;
 }
 
 // The kinds of run, in the order of a seed's runs within a wave.
@@ -152,21 +140,6 @@ QString taskHash(const TaskModel &task)
     return QString::fromLatin1(QCryptographicHash::hash(QJsonDocument(task.toJson()).toJson(QJsonDocument::Compact), QCryptographicHash::Sha256).toHex());
 }
 
-QString bundleState(const QString &folder)
-{
-    auto b = ModelBundle::read(folder);
-    return b ? QStringLiteral("bundle %1 after %2 of %3 epochs").arg(b->state).arg(b->history.size()).arg(b->recipe.epochs) : QStringLiteral("no bundle");
-}
-
-// Empty when `folder` holds finished weights (with this SHA-256, when given), else its state.
-QString weightsProblem(const QString &folder, const std::optional<QString> &sha = std::nullopt)
-{
-    auto b = ModelBundle::read(folder);
-    if (!b || b->state != QLatin1String("complete") || (sha && b->sha256(QStringLiteral("model.pt")) != *sha))
-        return bundleState(folder);
-    return QString();
-}
-
 // The causal model: calibrated, then streamed over robot_test and robot_cal with the task model.
 Expected<QJsonObject> scoreCausal(const QString &causal, const Dataset &ds, const TaskModel &task, const std::atomic<bool> *cancel, SeedResult *r)
 {
@@ -223,17 +196,6 @@ Expected<QJsonObject> scoreCausal(const QString &causal, const Dataset &ds, cons
                        {QStringLiteral("anticipation"), r->anticipation},
                        {QStringLiteral("next_action_coverage"), curve},
                        {QStringLiteral("leads"), leads}};
-}
-
-Expected<SegmentationScores> scoreOffline(const QString &bundle, const Dataset &ds)
-{
-    auto model = Segmenter::load(bundle);
-    if (!model)
-        return Error{model.error()};
-    auto logits = splitLogits(*model, ds, QStringLiteral("robot_test"));
-    if (!logits)
-        return Error{logits.error()};
-    return scoreLogits(*logits, ds.vocabulary);
 }
 
 } // namespace
@@ -321,7 +283,7 @@ Expected<void> runIntentionRun(const IntentionOptions &options, int index, const
     record.insert(QStringLiteral("what"), what);
     record.insert(QStringLiteral("bundle"), bundle);
     if (k.kind == Kind::Offline) {
-        auto scores = scoreOffline(bundle, *ds);
+        auto scores = scoreBundle(bundle, *ds, QStringLiteral("robot_test"), cancel);
         if (!scores)
             return Error{scores.error()};
         log(QStringLiteral("%1 on robot_test: Edit %2 Acc %3").arg(what).arg(scores->edit, 0, 'f', 2).arg(scores->accuracy, 0, 'f', 2));
@@ -347,7 +309,7 @@ Expected<void> runIntentionRun(const IntentionOptions &options, int index, const
                            .arg(r.causalPost.accuracy, 0, 'f', 2).arg(at(r.anticipation, {QStringLiteral("next_action"), QStringLiteral("top1")}), 0, 'f', 1);
         // With --transfer the offline model is no run of this plan: scored here, its weights recorded.
         if (!options.transferDir.isEmpty()) {
-            auto scores = scoreOffline(offline, *ds);
+            auto scores = scoreBundle(offline, *ds, QStringLiteral("robot_test"), cancel);
             if (!scores)
                 return Error{scores.error()};
             auto b = ModelBundle::read(offline);
@@ -397,16 +359,12 @@ Expected<IntentionReport> collectIntentionExperiment(const IntentionOptions &opt
         const RunSpec &run = runs[i];
         const QString path = runFile(options, run.name);
         const QString bundle = bundlePath(options, run.kind->kind, run.seed);
-        const RunRecord record = readRunRecord(path, runKey(options, run));
+        const RunRecord record = finishedRunRecord(path, runKey(options, run), bundle);
         if (!record.problem.isEmpty()) {
-            missing << QStringLiteral("%1 (run %2: %3%4)").arg(run.name).arg(i).arg(record.problem, record.absent ? QStringLiteral("; ") + bundleState(bundle) : QString());
+            missing << QStringLiteral("%1 (run %2: %3)").arg(run.name).arg(i).arg(record.problem);
             continue;
         }
         const QJsonObject &o = record.json;
-        if (const QString problem = weightsProblem(bundle, o.value(QStringLiteral("model_sha256")).toString()); !problem.isEmpty()) {
-            missing << QStringLiteral("%1 (run %2: %3 does not describe the weights in %4 now; %5)").arg(run.name).arg(i).arg(path, bundle, problem);
-            continue;
-        }
         const bool scoresOffline = run.kind->kind == Kind::Offline || (run.kind->kind == Kind::Causal && !options.transferDir.isEmpty());
         if ((scoresOffline && !o.value(QStringLiteral("offline")).isObject()) ||
             (run.kind->kind == Kind::Causal && !o.value(QStringLiteral("anticipation")).isObject())) {
@@ -445,9 +403,9 @@ Expected<IntentionReport> collectIntentionExperiment(const IntentionOptions &opt
         const QJsonObject &offline = options.transferDir.isEmpty() ? records.at(runName(Kind::Offline, seed)) : causal;
         SeedResult r;
         r.seed = seed;
-        r.offline = scoresFromJson(offline.value(QStringLiteral("offline")).toObject());
-        r.causal = scoresFromJson(causal.value(QStringLiteral("causal")).toObject());
-        r.causalPost = scoresFromJson(causal.value(QStringLiteral("causal_post_processed")).toObject());
+        r.offline = SegmentationScores::fromJson(offline.value(QStringLiteral("offline")).toObject());
+        r.causal = SegmentationScores::fromJson(causal.value(QStringLiteral("causal")).toObject());
+        r.causalPost = SegmentationScores::fromJson(causal.value(QStringLiteral("causal_post_processed")).toObject());
         r.anticipation = causal.value(QStringLiteral("anticipation")).toObject();
         for (const QJsonValue &v : causal.value(QStringLiteral("next_action_coverage")).toArray())
             r.curve.emplace_back(v.toObject().value(QStringLiteral("coverage")).toDouble(), v.toObject().value(QStringLiteral("set_size")).toDouble());

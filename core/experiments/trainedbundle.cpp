@@ -1,9 +1,23 @@
 #include "experiments/trainedbundle.h"
 
+#include "ml/segmenter.h"
+#include "ml/splitinference.h"
+
 #include <QDir>
 #include <QFileInfo>
 
 namespace xtas {
+
+namespace {
+
+// What makes two models from scratch the same network (the vocabulary gives the classes).
+bool sameArchitecture(const ModelConfig &a, const ModelConfig &b)
+{
+    return a.arch == b.arch && a.causal == b.causal && a.stages == b.stages && a.layersPG == b.layersPG && a.layersR == b.layersR &&
+           a.featureMaps == b.featureMaps && a.dropout == b.dropout && a.channelMasking == b.channelMasking && a.featureDim == b.featureDim;
+}
+
+} // namespace
 
 Expected<void> ensureTrained(const TrainingSet &train, const TrainingSet *validation, const Vocabulary &vocabulary, TrainOptions options,
                              const QString &what, const std::function<void(const QString &)> &log, const std::atomic<bool> *cancel)
@@ -18,7 +32,8 @@ Expected<void> ensureTrained(const TrainingSet &train, const TrainingSet *valida
                                            ? existing->init.isEmpty() == options.initBundle.isEmpty()
                                            : QFileInfo(existing->init).absoluteFilePath() == QFileInfo(options.initBundle).absoluteFilePath());
     const bool same = existing && sameInit && existing->recipe.epochs == options.recipe.epochs && existing->recipe.seed == options.recipe.seed &&
-                      existing->config.causal == wanted.causal && existing->config.arch == wanted.arch;
+                      existing->config.causal == wanted.causal && existing->config.arch == wanted.arch &&
+                      (!options.initBundle.isEmpty() || sameArchitecture(existing->config, wanted));
     if (same && existing->state == QLatin1String("complete")) {
         log(QStringLiteral("%1: reusing the finished %2").arg(what, bundle));
         return {};
@@ -40,6 +55,44 @@ Expected<void> ensureTrained(const TrainingSet &train, const TrainingSet *valida
     if (!trained)
         return Error{trained.error()};
     return {};
+}
+
+Expected<SegmentationScores> scoreBundle(const QString &bundle, const Dataset &ds, const QString &split, const std::atomic<bool> *cancel)
+{
+    auto model = Segmenter::load(bundle);
+    if (!model)
+        return Error{model.error()};
+    auto logits = splitLogits(*model, ds, split, true, cancel);
+    if (!logits)
+        return Error{logits.error()};
+    return scoreLogits(*logits, ds.vocabulary);
+}
+
+QString bundleState(const QString &folder)
+{
+    auto b = ModelBundle::read(folder);
+    return b ? QStringLiteral("bundle %1 after %2 of %3 epochs").arg(b->state).arg(b->history.size()).arg(b->recipe.epochs) : QStringLiteral("no bundle");
+}
+
+QString weightsProblem(const QString &folder, const std::optional<QString> &sha)
+{
+    auto b = ModelBundle::read(folder);
+    if (!b || b->state != QLatin1String("complete") || (sha && b->sha256(QStringLiteral("model.pt")) != *sha))
+        return bundleState(folder);
+    return QString();
+}
+
+RunRecord finishedRunRecord(const QString &path, const QJsonObject &key, const QString &bundle)
+{
+    RunRecord record = readRunRecord(path, key);
+    if (!record.problem.isEmpty()) {
+        if (record.absent)
+            record.problem += QStringLiteral("; ") + bundleState(bundle);
+        return record;
+    }
+    if (const QString problem = weightsProblem(bundle, record.json.value(QStringLiteral("model_sha256")).toString()); !problem.isEmpty())
+        record.problem = QStringLiteral("%1 does not describe the weights in %2 now; %3").arg(path, bundle, problem);
+    return record;
 }
 
 } // namespace xtas

@@ -1,7 +1,6 @@
 #include "experiments/transferexperiment.h"
 
 #include "common/atomicfile.h"
-#include "common/jsonnumber.h"
 #include "common/textio.h"
 #include "data/dataset.h"
 #include "eval/seedstats.h"
@@ -26,17 +25,6 @@ namespace {
 
 // Edit, F1@10, F1@25, F1@50, Acc: the paper's column order.
 std::vector<double> columns(const SegmentationScores &s) { return {s.edit, s.f1[0], s.f1[1], s.f1[2], s.accuracy}; }
-
-Expected<SegmentationScores> evaluate(const QString &bundle, const Dataset &ds)
-{
-    auto model = Segmenter::load(bundle);
-    if (!model)
-        return Error{model.error()};
-    auto logits = splitLogits(*model, ds, QStringLiteral("robot_test"));
-    if (!logits)
-        return Error{logits.error()};
-    return scoreLogits(*logits, ds.vocabulary);
-}
 
 // The Human-to-Robot model's robot_test predictions corrected by the VLM (edit-safe).
 Expected<SegmentationScores> evaluateWithVlm(const QString &bundle, const Dataset &ds, VlmBackend &backend)
@@ -101,17 +89,6 @@ std::vector<RunSpec> transferRuns(const TransferOptions &options)
 }
 
 QString runFile(const QDir &out, const QString &name) { return out.filePath(QStringLiteral("runs/%1.json").arg(name)); }
-
-SegmentationScores scoresFromJson(const QJsonObject &o)
-{
-    SegmentationScores s;
-    s.accuracy = o.value(QStringLiteral("acc")).toDouble();
-    s.edit = o.value(QStringLiteral("edit")).toDouble();
-    s.f1 = {o.value(QStringLiteral("f1_10")).toDouble(), o.value(QStringLiteral("f1_25")).toDouble(), o.value(QStringLiteral("f1_50")).toDouble()};
-    s.videos = o.value(QStringLiteral("videos")).toInt();
-    (void)jsonCount(o.value(QStringLiteral("frames")), &s.frames); // 0 unless a count
-    return s;
-}
 
 // What a run file must say to belong to these options.
 QJsonObject runKey(const TransferOptions &options, const RunSpec &run)
@@ -198,7 +175,7 @@ Expected<void> runTransferRun(const TransferOptions &options, int index, const s
               {QStringLiteral("experiment"), QStringLiteral("transfer")}};
     if (auto ok = ensureTrained(*train, &*val, ds->vocabulary, t, what, log, cancel); !ok)
         return Error{ok.error()};
-    auto scores = evaluate(bundle, *ds);
+    auto scores = scoreBundle(bundle, *ds, QStringLiteral("robot_test"), cancel);
     if (!scores)
         return Error{scores.error()};
     log(QStringLiteral("%1 on robot_test: Edit %2 F1@50 %3 Acc %4").arg(what).arg(scores->edit, 0, 'f', 2).arg(scores->f1[2], 0, 'f', 2).arg(scores->accuracy, 0, 'f', 2));
@@ -258,20 +235,12 @@ Expected<TransferReport> collectTransferExperiment(const TransferOptions &option
     for (std::size_t i = 0; i < runs.size(); ++i) {
         const RunSpec &run = runs[i];
         const QString path = runFile(out, run.name);
-        const QString bundlePath = out.filePath(QStringLiteral("bundles/%1").arg(run.name));
-        auto bundle = ModelBundle::read(bundlePath);
-        const QString bundleState = bundle ? QStringLiteral("bundle %1 after %2 of %3 epochs").arg(bundle->state).arg(bundle->history.size()).arg(bundle->recipe.epochs)
-                                           : QStringLiteral("no bundle");
-        const RunRecord record = readRunRecord(path, runKey(options, run));
+        const RunRecord record = finishedRunRecord(path, runKey(options, run), out.filePath(QStringLiteral("bundles/%1").arg(run.name)));
         if (!record.problem.isEmpty()) {
-            missing << QStringLiteral("%1 (run %2: %3%4)").arg(run.name).arg(i).arg(record.problem, record.absent ? QStringLiteral("; ") + bundleState : QString());
+            missing << QStringLiteral("%1 (run %2: %3)").arg(run.name).arg(i).arg(record.problem);
             continue;
         }
         const QJsonObject &o = record.json;
-        if (!bundle || bundle->state != QLatin1String("complete") || bundle->sha256(QStringLiteral("model.pt")) != o.value(QStringLiteral("model_sha256")).toString()) {
-            missing << QStringLiteral("%1 (run %2: %3 does not describe the weights in %4 now; %5)").arg(run.name).arg(i).arg(path, bundlePath, bundleState);
-            continue;
-        }
         if (!options.vlmEndpoint.isEmpty() && run.method->fromHand && !o.value(QStringLiteral("vlm")).isObject()) {
             missing << QStringLiteral("%1 (run %2: %3 has no + VLM scores)").arg(run.name).arg(i).arg(path);
             continue;
@@ -291,7 +260,7 @@ Expected<TransferReport> collectTransferExperiment(const TransferOptions &option
         for (std::size_t r = 0; r < std::size(kMethods); ++r) {
             const QJsonObject &o = records.at(QStringLiteral("%1_s%2").arg(kMethods[r].key).arg(seed));
             TransferRow &row = report.rows[r];
-            row.perSeed.push_back(scoresFromJson(o.value(QStringLiteral("scores")).toObject()));
+            row.perSeed.push_back(SegmentationScores::fromJson(o.value(QStringLiteral("scores")).toObject()));
             row.bundles.push_back(o.value(QStringLiteral("bundle")).toString());
             row.commands.push_back(o.value(QStringLiteral("command")).toString());
             if (!options.vlmEndpoint.isEmpty() && kMethods[r].fromHand) {
@@ -300,7 +269,7 @@ Expected<TransferReport> collectTransferExperiment(const TransferOptions &option
                     report.rows.push_back({v.value(QStringLiteral("method")).toString(), {}, {}, {}});
                 vlmDescription = v.value(QStringLiteral("describe")).toString();
                 TransferRow &vlmRow = report.rows.back();
-                vlmRow.perSeed.push_back(scoresFromJson(v.value(QStringLiteral("scores")).toObject()));
+                vlmRow.perSeed.push_back(SegmentationScores::fromJson(v.value(QStringLiteral("scores")).toObject()));
                 vlmRow.bundles.push_back(o.value(QStringLiteral("bundle")).toString());
                 vlmRow.commands.push_back(v.value(QStringLiteral("command")).toString());
             }
