@@ -115,6 +115,7 @@ add_library(xtas_ml STATIC
   experiments/transferexperiment.h experiments/transferexperiment.cpp
   experiments/conformalexperiment.h experiments/conformalexperiment.cpp
   experiments/intentionexperiment.h experiments/intentionexperiment.cpp
+  experiments/architectureexperiment.h experiments/architectureexperiment.cpp
   experiments/mistakesexperiment.h experiments/mistakesexperiment.cpp
 )
 target_link_libraries(xtas_ml PUBLIC xtas_core PRIVATE ${TORCH_LIBRARIES})

@@ -1,6 +1,7 @@
 #include "cliutil.h"
 #include "commands.h"
 
+#include "experiments/architectureexperiment.h"
 #include "experiments/conformalexperiment.h"
 #include "experiments/experimentplan.h"
 #include "experiments/intentionexperiment.h"
@@ -278,6 +279,77 @@ int runTransfer(const QStringList &args)
         [&] { return collectTransferExperiment(o); });
 }
 
+int runArchitectures(const QStringList &args)
+{
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral(
+        "The paper's Table 1, the choice of architecture on hand validation data: every row trained on hand_train\n"
+        "(hand_val scored after every epoch) and scored on hand_val (Edit, F1@{10,25,50}, Acc), mean +- std over seeds,\n"
+        "with each architecture's parameter count and the commands of every run, written to DIR/table.{md,json}.\n"
+        "The rows: bilstm, tcn (single stage), asformer, mstcnpp10, mstcnpp12, mstcnpp14 (MS-TCN++ with 10/12/14\n"
+        "layers per stage). The runs (DIR/plan.json): one per row and seed, all in one wave; each writes\n"
+        "DIR/bundles/<row>_s<seed> and DIR/runs/<row>_s<seed>.json, and a run whose record is there with the same\n"
+        "options is skipped. --slurm DIR runs them as a Slurm job array (docs/cluster.md)."));
+    parser.addHelpOption();
+    parser.addOption({QStringLiteral("data"), QStringLiteral("Dataset folder (hand_train and hand_val splits)."), QStringLiteral("DS")});
+    parser.addOption({QStringLiteral("seeds"), QStringLiteral("Comma-separated seeds (42,123,456)."), QStringLiteral("LIST")});
+    parser.addOption({QStringLiteral("epochs"), QStringLiteral("Epochs of every run (100)."), QStringLiteral("N")});
+    parser.addOption({QStringLiteral("archs"), QStringLiteral("Comma-separated rows (all: %1); the table keeps its order.").arg(architectureRowIds().join(QLatin1Char(','))),
+                      QStringLiteral("LIST")});
+    parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
+    parser.addOption({QStringLiteral("out"), QStringLiteral("Output folder."), QStringLiteral("DIR")});
+    addClusterOptions(parser);
+    const QString cmd = QStringLiteral("experiment architectures");
+    if (auto code = parseArguments(parser, args, cmd))
+        return *code;
+    if (!parser.isSet(QStringLiteral("data")))
+        return usageError(parser, cmd, QStringLiteral("--data DS and --out DIR are required"));
+    ArchitectureOptions o;
+    o.dataset = QFileInfo(parser.value(QStringLiteral("data"))).absoluteFilePath();
+    if (auto code = parseSeeds(parser, cmd, &o.seeds))
+        return *code;
+    if (parser.isSet(QStringLiteral("archs"))) {
+        o.rows.clear();
+        for (const QString &id : parser.value(QStringLiteral("archs")).split(QLatin1Char(','), Qt::SkipEmptyParts))
+            o.rows << id.trimmed();
+    }
+    if (const QString bad = checkArchitectureSelection(o.rows); !bad.isEmpty())
+        return usageError(parser, cmd, QStringLiteral("--archs: %1").arg(bad));
+    // In table order: the plan's order, whatever order --archs gave.
+    QStringList rows;
+    for (const ArchitectureRow &row : selectedArchitectureRows(o))
+        rows << row.id;
+    o.rows = rows;
+    int threads = 0;
+    if (!intOption(parser, QStringLiteral("epochs"), 1, 100000, &o.epochs) || !intOption(parser, QStringLiteral("threads"), 1, 1024, &threads))
+        return 2;
+    ClusterMode mode;
+    if (auto code = parseClusterMode(parser, cmd, threads, &mode))
+        return *code;
+    o.outDir = mode.outDir;
+    // Only the rows asked for: a build without an architecture runs the others (collect only reads the records).
+    if (const QString bad = unavailableArchitectures(o.rows); !bad.isEmpty() && !mode.collect) {
+        err() << "xtas " << cmd << ": " << bad << "\n";
+        return 1;
+    }
+    if (auto code = applyDevice(parser, cmd))
+        return *code;
+    QStringList seedList;
+    for (std::uint64_t s : o.seeds)
+        seedList << QString::number(s);
+    const QStringList arguments = canonicalArguments(QStringLiteral("architectures"),
+        {{QStringLiteral("data"), o.dataset}, {QStringLiteral("seeds"), seedList.join(QLatin1Char(','))},
+         {QStringLiteral("epochs"), QString::number(o.epochs)}, {QStringLiteral("archs"), o.rows.join(QLatin1Char(','))},
+         {QStringLiteral("threads"), threads > 0 ? QString::number(threads) : QString()}, {QStringLiteral("device"), computeDevice()}},
+        o.outDir);
+    o.commandLine = QStringLiteral("xtas ") + arguments.join(QLatin1Char(' '));
+    return runPlanned<ArchitectureReport>(
+        parser, cmd, architecturePlan(o), mode, arguments, threads, o.epochs, QStringLiteral("%1 rows x %2 seeds").arg(o.rows.size()).arg(o.seeds.size()),
+        [&](int i, const RunLog &log, const std::atomic<bool> *cancel) { return runArchitectureRun(o, i, log, cancel); },
+        [&](const RunLog &log, const std::atomic<bool> *cancel) { return runArchitectureExperiment(o, log, cancel); },
+        [&] { return collectArchitectureExperiment(o); });
+}
+
 int runConformalStudy(const QStringList &args)
 {
     QCommandLineParser parser;
@@ -425,13 +497,15 @@ int runExperiment(const QStringList &args)
     const QString which = args.value(1);
     if (which == QLatin1String("transfer"))
         return runTransfer(args.mid(1));
+    if (which == QLatin1String("architectures"))
+        return runArchitectures(args.mid(1));
     if (which == QLatin1String("conformal"))
         return runConformalStudy(args.mid(1));
     if (which == QLatin1String("intention"))
         return runIntention(args.mid(1));
     if (which == QLatin1String("mistakes"))
         return runMistakesStudy(args.mid(1));
-    err() << "xtas experiment: expected an experiment name: transfer, conformal, intention or mistakes\n";
+    err() << "xtas experiment: expected an experiment name: architectures, transfer, conformal, intention or mistakes\n";
     return 2;
 }
 

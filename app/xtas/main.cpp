@@ -27,7 +27,7 @@ int main(int argc, char **argv)
         {QStringLiteral("train"), {xtas::cli::runTrain, QStringLiteral("train a segmentation model (MS-TCN++, MS-TCN, TCN)")}},
         {QStringLiteral("predict"), {xtas::cli::runPredict, QStringLiteral("write per-stream logits and labels of a model on a split")}},
         {QStringLiteral("eval"), {xtas::cli::runEval, QStringLiteral("score a model on a split")}},
-        {QStringLiteral("experiment"), {xtas::cli::runExperiment, QStringLiteral("run a study: transfer (Table 2), conformal, intention, mistakes")}},
+        {QStringLiteral("experiment"), {xtas::cli::runExperiment, QStringLiteral("run a study: architectures (Table 1), transfer (Table 2), conformal, intention, mistakes")}},
         {QStringLiteral("conformal"), {xtas::cli::runConformal, QStringLiteral("calibrate and audit conformal prediction sets from prediction folders")}},
         {QStringLiteral("calibrate"), {xtas::cli::runCalibrate, QStringLiteral("fit temperature and conformal thresholds into a model bundle")}},
         {QStringLiteral("vlm"), {xtas::cli::runVlm, QStringLiteral("ask a vision-language model about uncertain segments")}},
