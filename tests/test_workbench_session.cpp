@@ -2,12 +2,17 @@
 // the author of edits, recent datasets, picking up where the last session stopped, status
 // messages for undo and redo, and shortcuts in tooltips. Settings go to a temporary folder.
 #include "inspectorpanel.h"
+#include "jobs/jobqueue.h"
+#include "jobs/threadjob.h"
+#include "jobspanel.h"
 #include "mainwindow.h"
 #include "settingsdialog.h"
 #include "testutil.h"
 #include "timelinewidget.h"
 #include "trainingcurves.h"
 
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
@@ -315,6 +320,43 @@ private Q_SLOTS:
         for (const QLabel *l : w.statusBar()->findChildren<QLabel *>())
             positionInStatusBar |= l->text().startsWith(QStringLiteral("frame 0 / ")) && l->width() >= l->sizeHint().width();
         QVERIFY(positionInStatusBar);
+    }
+
+    // The active model is always in view, said calibrated or not.
+    void activeModelIsShown()
+    {
+        const QString ds = freshSample(QStringLiteral("model"));
+        MainWindow w{QString()};
+        QCOMPARE(w.activeModelText(), QStringLiteral("No model"));
+        QString error;
+        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
+        QCOMPARE(w.activeModelText(), QStringLiteral("Model: %1").arg(QFileInfo(w.modelBundle()).fileName()));
+        // A bundle without calibration says so.
+        const QString plain = m_dir.filePath(QStringLiteral("uncalibrated"));
+        QVERIFY(test::copyTree(w.modelBundle(), plain));
+        QFile json(QDir(plain).filePath(QStringLiteral("model.json")));
+        QVERIFY(json.open(QIODevice::ReadOnly));
+        QJsonObject o = QJsonDocument::fromJson(json.readAll()).object();
+        json.close();
+        QVERIFY(o.contains(QStringLiteral("calibration"))); // the sample's model is calibrated
+        o.remove(QStringLiteral("calibration"));
+        test::writeFile(json.fileName(), QJsonDocument(o).toJson());
+        w.setModelBundle(plain);
+        QCOMPARE(w.activeModelText(), QStringLiteral("Model: uncalibrated (not calibrated)"));
+    }
+
+    // A job just started is the one the jobs panel shows.
+    void newJobsAreSelected()
+    {
+        JobQueue queue;
+        JobsPanel panel(&queue);
+        auto *first = new ThreadJob(QStringLiteral("first"), [](const JobContext &) { return QString(); });
+        auto *second = new ThreadJob(QStringLiteral("second"), [](const JobContext &) { return QString(); });
+        queue.enqueue(first);
+        QCOMPARE(panel.selectedJob(), first);
+        queue.enqueue(second);
+        QCOMPARE(panel.selectedJob(), second);
+        QTRY_VERIFY_WITH_TIMEOUT(queue.unfinished().isEmpty(), 60000); // let them end before the queue goes
     }
 
     // A screenshot run reads and writes no session: the user's recent list stays as it was.

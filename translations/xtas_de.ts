@@ -1399,6 +1399,22 @@ Die Annotation von %2 anders beginnen? Die Label-Datei bleibt, wie sie ist; Spei
         <source>Later</source>
         <translation>Später</translation>
     </message>
+    <message>
+        <source>Active model</source>
+        <translation>Aktives Modell</translation>
+    </message>
+    <message>
+        <source>No model</source>
+        <translation>Kein Modell</translation>
+    </message>
+    <message>
+        <source>Choose a model bundle in the Model menu</source>
+        <translation>Wählen Sie im Menü Modell ein Modell-Bundle</translation>
+    </message>
+    <message>
+        <source>Model: %1 (not calibrated)</source>
+        <translation>Modell: %1 (nicht kalibriert)</translation>
+    </message>
 </context>
 <context>
     <name>xtas::NowNextPanel</name>

@@ -1391,6 +1391,22 @@ Start the annotation of %2 another way? The label file stays as it is; saving wr
         <source>Later</source>
         <translation>稍后</translation>
     </message>
+    <message>
+        <source>Active model</source>
+        <translation>当前模型</translation>
+    </message>
+    <message>
+        <source>No model</source>
+        <translation>无模型</translation>
+    </message>
+    <message>
+        <source>Choose a model bundle in the Model menu</source>
+        <translation>请在“模型”菜单中选择模型包</translation>
+    </message>
+    <message>
+        <source>Model: %1 (not calibrated)</source>
+        <translation>模型:%1(未校准)</translation>
+    </message>
 </context>
 <context>
     <name>xtas::NowNextPanel</name>

@@ -81,8 +81,7 @@ void JobsPanel::addJob(Job *job)
                 m_curves->setHistory(train->history(), train->history().back().epochs);
         });
     refresh(job);
-    if (!selectedJob())
-        m_list->setCurrentItem(item);
+    m_list->setCurrentItem(item); // a new job is what one wants to watch
 }
 
 void JobsPanel::refresh(Job *job)
@@ -94,7 +93,7 @@ void JobsPanel::refresh(Job *job)
         const QString progress = job->progress() >= 0 && job->state() == Job::State::Running
                                      ? QStringLiteral(" %1%").arg(int(job->progress() * 100)) : QString();
         item->setText(QStringLiteral("%1 - %2%3").arg(job->title(), job->statusText(), progress));
-        item->setToolTip(job->error().isEmpty() ? job->statusText() : job->error());
+        item->setToolTip(job->error().isEmpty() ? item->text() : QStringLiteral("%1\n%2").arg(item->text(), job->error()));
         item->setForeground(job->state() == Job::State::Failed ? QColor(190, 30, 30) : palette().color(QPalette::Text));
     }
     if (job == selectedJob())

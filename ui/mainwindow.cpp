@@ -173,6 +173,10 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     }
     m_transport->addWidget(m_speed);
     m_transport->addStretch(1);
+    m_modelLabel = new QLabel;
+    m_modelLabel->setAccessibleName(tr("Active model"));
+    statusBar()->addPermanentWidget(m_modelLabel);
+    showActiveModel();
     statusBar()->addPermanentWidget(m_position); // the whole width of the window, never cut
     // Every shortcut in its action's tooltip (menus show them; buttons and toolbars do not).
     for (QAction *a : findChildren<QAction *>())
@@ -247,6 +251,8 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
 }
 
 MainWindow::~MainWindow() = default;
+
+QString MainWindow::activeModelText() const { return m_modelLabel->text(); }
 
 void MainWindow::syncTimelineScroll()
 {
@@ -337,6 +343,7 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
             if (m_bundle.isEmpty() && QFileInfo::exists(models.filePath(name + QStringLiteral("/model.json"))))
                 m_bundle = models.filePath(name);
     }
+    showActiveModel();
     const QString predictions = QDir(m_dataset.root).filePath(QStringLiteral("predictions"));
     if (QFileInfo(predictions).isDir())
         loadPredictions(predictions, nullptr, true);

@@ -78,6 +78,7 @@ public:
 
     // Model in the loop. The model bundle used for inference (default: the dataset's models/).
     QString modelBundle() const { return m_bundle; }
+    QString activeModelText() const;
     void setModelBundle(const QString &folder);
     // Queues an inference job on these streams; their overlays replace the old ones when done.
     Job *runInference(const QStringList &streams);
@@ -293,6 +294,8 @@ private:
     JobsPanel *m_jobsPanel = nullptr;
     QMenu *m_splitMenu = nullptr;
     QMenu *m_recentMenu = nullptr;
+    QLabel *m_modelLabel = nullptr; // the active model, always in view
+    void showActiveModel();
     QScrollBar *m_timelineScroll = nullptr; // shown while the timeline is zoomed in
     void syncTimelineScroll();
     bool m_recordSession = true;

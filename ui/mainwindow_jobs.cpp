@@ -139,13 +139,26 @@ void MainWindow::setModelBundle(const QString &folder)
     }
     m_bundle = QDir::cleanPath(folder);
     m_settings.modelBundle = m_bundle;
-    m_bundleCalibrated = bundleIsCalibrated(m_bundle);
-    m_reviewPanel->setSetSafeAvailable(m_bundleCalibrated);
+    showActiveModel();
     m_status->setText(m_bundleCalibrated ? tr("Model: %1").arg(QDir::toNativeSeparators(m_bundle))
                                          : tr("Model: %1 (not calibrated: no prediction sets or set sizes; calibrate it with xtas calibrate, "
                                               "or choose a calibration split when fine-tuning)")
                                                .arg(QDir::toNativeSeparators(m_bundle)));
     updateActions();
+}
+
+void MainWindow::showActiveModel()
+{
+    m_bundleCalibrated = !m_bundle.isEmpty() && bundleIsCalibrated(m_bundle);
+    m_reviewPanel->setSetSafeAvailable(m_bundleCalibrated);
+    if (m_bundle.isEmpty()) {
+        m_modelLabel->setText(tr("No model"));
+        m_modelLabel->setToolTip(tr("Choose a model bundle in the Model menu"));
+        return;
+    }
+    m_modelLabel->setText(m_bundleCalibrated ? tr("Model: %1").arg(QFileInfo(m_bundle).fileName())
+                                             : tr("Model: %1 (not calibrated)").arg(QFileInfo(m_bundle).fileName()));
+    m_modelLabel->setToolTip(QDir::toNativeSeparators(m_bundle));
 }
 
 QStringList MainWindow::currentDemonstrationStreams() const
