@@ -111,11 +111,11 @@ const std::atomic<bool> &interruptFlag() { return g_interrupted; }
 
 void installInterruptHandler()
 {
-    // The handler runs on a stack of its own (the kernel gives a process-directed signal to the
-    // main thread, which owns this one). On the interrupted stack, SIGTERM during `xtas train`
+    // The handler runs on a stack of its own. On the interrupted stack, SIGTERM during `xtas train`
     // crashed about 1 run in 50 (SIGSEGV in torch's autograd engine, or glibc's "corrupted size
-    // vs. prev_size"): the signal frame is written below the stack pointer, where code that keeps
-    // data past the ABI's red zone (as JIT-compiled kernels may) loses it. 0 crashes in 300 since.
+    // vs. prev_size"); with this one, 0 crashes in 300 runs. Why is not proven: the suspicion is
+    // the signal frame written below a stack pointer whose memory was still in use. The alternate
+    // stack is this (the main) thread's; a signal taken by another thread uses that thread's stack.
     static std::vector<char> stack(std::size_t(64) << 10);
     stack_t alt{};
     alt.ss_sp = stack.data();
