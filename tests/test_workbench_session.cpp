@@ -64,6 +64,19 @@ private:
         QDir(ds).removeRecursively();
         return test::copyTree(kSample, ds) ? ds : QString();
     }
+    // A window on a fresh copy of the sample with `stream` selected; null (with a warning) when
+    // that fails.
+    std::unique_ptr<MainWindow> windowOn(const QString &copy, const QString &stream)
+    {
+        auto w = std::make_unique<MainWindow>(QString());
+        QString error;
+        const QString ds = freshSample(copy);
+        if (ds.isEmpty() || !w->openDataset(ds, &error, true) || !w->selectStream(stream)) {
+            qWarning("cannot open %s at %s: %s", qPrintable(ds), qPrintable(stream), qPrintable(error));
+            return nullptr;
+        }
+        return w;
+    }
     // Every test starts from no settings at all.
     void clearSettings()
     {
@@ -82,18 +95,15 @@ private Q_SLOTS:
 
     void annotatorNameIsTheAuthorOfEdits()
     {
-        const QString ds = freshSample(QStringLiteral("author"));
-        MainWindow w{QString()};
-        QString error;
-        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
-        QVERIFY(w.selectStream(QStringLiteral("robot_001_left")));
-        WorkbenchSettings s = w.settings();
+        auto w = windowOn(QStringLiteral("author"), QStringLiteral("robot_001_left"));
+        QVERIFY(w);
+        WorkbenchSettings s = w->settings();
         s.annotator = QStringLiteral("Ada Lovelace");
-        w.applySettings(s);
-        w.seek(200);
-        w.action(QStringLiteral("split"))->trigger();
-        const auto &segments = w.currentEditor()->document().segments;
-        const int row = segmentAt(w.currentEditor()->document().plainSegments(), 200);
+        w->applySettings(s);
+        w->seek(200);
+        w->action(QStringLiteral("split"))->trigger();
+        const auto &segments = w->currentEditor()->document().segments;
+        const int row = segmentAt(w->currentEditor()->document().plainSegments(), 200);
         QCOMPARE(segments[std::size_t(row)].author, QStringLiteral("Ada Lovelace"));
         // The dialog edits the name; empty means the login name.
         SettingsDialog dialog(s);
@@ -173,19 +183,16 @@ private Q_SLOTS:
 
     void undoAndRedoSayWhatTheyDid()
     {
-        const QString ds = freshSample(QStringLiteral("undo"));
-        MainWindow w{QString()};
-        QString error;
-        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
-        QVERIFY(w.selectStream(QStringLiteral("robot_001_left")));
-        w.seek(200);
-        w.action(QStringLiteral("split"))->trigger();
-        const QString what = w.action(QStringLiteral("undo"))->text().remove(QLatin1Char('&')).section(QLatin1Char(' '), 1);
+        auto w = windowOn(QStringLiteral("undo"), QStringLiteral("robot_001_left"));
+        QVERIFY(w);
+        w->seek(200);
+        w->action(QStringLiteral("split"))->trigger();
+        const QString what = w->action(QStringLiteral("undo"))->text().remove(QLatin1Char('&')).section(QLatin1Char(' '), 1);
         QVERIFY(!what.isEmpty());
-        w.action(QStringLiteral("undo"))->trigger();
-        QVERIFY2(statusOf(w).startsWith(QStringLiteral("Undone: ")) && statusOf(w).contains(what), qPrintable(statusOf(w) + " / " + what));
-        w.action(QStringLiteral("redo"))->trigger();
-        QVERIFY2(statusOf(w).startsWith(QStringLiteral("Redone: ")) && statusOf(w).contains(what), qPrintable(statusOf(w)));
+        w->action(QStringLiteral("undo"))->trigger();
+        QVERIFY2(statusOf(*w).startsWith(QStringLiteral("Undone: ")) && statusOf(*w).contains(what), qPrintable(statusOf(*w) + " / " + what));
+        w->action(QStringLiteral("redo"))->trigger();
+        QVERIFY2(statusOf(*w).startsWith(QStringLiteral("Redone: ")) && statusOf(*w).contains(what), qPrintable(statusOf(*w)));
     }
 
     void shortcutsAreInTheTooltips()
@@ -199,16 +206,13 @@ private Q_SLOTS:
     // Zoomed in, a scroll bar under the timeline says where the view is and moves it.
     void zoomedTimelineHasAScrollBar()
     {
-        const QString ds = freshSample(QStringLiteral("scroll"));
-        MainWindow w{QString()};
-        QString error;
-        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
-        QVERIFY(w.selectStream(QStringLiteral("robot_001_left")));
-        w.resize(1400, 800);
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        TimelineWidget *t = w.timeline();
-        QScrollBar *bar = w.timelineScrollBar();
+        auto w = windowOn(QStringLiteral("scroll"), QStringLiteral("robot_001_left"));
+        QVERIFY(w);
+        w->resize(1400, 800);
+        w->show();
+        QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+        TimelineWidget *t = w->timeline();
+        QScrollBar *bar = w->timelineScrollBar();
         QVERIFY(bar->isHidden()); // everything in view
         t->zoomBy(0.25, 350);
         QVERIFY(!bar->isHidden());
@@ -219,7 +223,7 @@ private Q_SLOTS:
         QVERIFY(std::abs(t->firstFrame() + t->visibleFrames() - t->length()) < 1.0);
         t->panBy(-100); // and the bar follows the timeline
         QCOMPARE(bar->value(), int(std::lround(t->firstFrame())));
-        w.action(QStringLiteral("zoomFit"))->trigger();
+        w->action(QStringLiteral("zoomFit"))->trigger();
         QVERIFY(bar->isHidden());
     }
 
@@ -248,44 +252,38 @@ private Q_SLOTS:
     // segment and Delete removes it, as on the timeline.
     void segmentTableEditsTheRowUnderTheKeys()
     {
-        const QString ds = freshSample(QStringLiteral("table"));
-        MainWindow w{QString()};
-        QString error;
-        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
-        QVERIFY(w.selectStream(QStringLiteral("robot_001_left")));
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QTableView *table = w.inspector()->table();
+        auto w = windowOn(QStringLiteral("table"), QStringLiteral("robot_001_left"));
+        QVERIFY(w);
+        w->show();
+        QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+        QTableView *table = w->inspector()->table();
         table->setFocus();
         QVERIFY(table->hasFocus());
-        const int rowsBefore = int(w.currentEditor()->document().segments.size());
+        const int rowsBefore = int(w->currentEditor()->document().segments.size());
         QTest::keyClick(table, Qt::Key_Down);
         QTest::keyClick(table, Qt::Key_Down);
         const int row = table->currentIndex().row();
         QVERIFY(row >= 1);
-        const AnnotatedSegment target = w.currentEditor()->document().segments[std::size_t(row)];
-        QCOMPARE(w.playhead(), target.start); // robot_001_left has no frame offset
+        const AnnotatedSegment target = w->currentEditor()->document().segments[std::size_t(row)];
+        QCOMPARE(w->playhead(), target.start); // robot_001_left has no frame offset
         const int label = target.label == 5 ? 6 : 5;
         QTest::keyClick(table, Qt::Key(Qt::Key_0 + label));
-        QCOMPARE(w.currentEditor()->document().segments[std::size_t(row)].label, label);
+        QCOMPARE(w->currentEditor()->document().segments[std::size_t(row)].label, label);
         QTest::keyClick(table, Qt::Key_Delete);
-        QCOMPARE(int(w.currentEditor()->document().segments.size()), rowsBefore - 1);
+        QCOMPARE(int(w->currentEditor()->document().segments.size()), rowsBefore - 1);
         QVERIFY(table->hasFocus()); // still in the table for the next key
     }
 
     // Dragging a boundary shows the frame it would start the segment at.
     void draggedBoundaryMovesTheVideo()
     {
-        const QString ds = freshSample(QStringLiteral("drag"));
-        MainWindow w{QString()};
-        QString error;
-        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
-        QVERIFY(w.selectStream(QStringLiteral("robot_001_left")));
-        w.resize(1400, 800);
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        TimelineWidget *t = w.timeline();
-        const auto segments = w.currentEditor()->document().plainSegments();
+        auto w = windowOn(QStringLiteral("drag"), QStringLiteral("robot_001_left"));
+        QVERIFY(w);
+        w->resize(1400, 800);
+        w->show();
+        QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+        TimelineWidget *t = w->timeline();
+        const auto segments = w->currentEditor()->document().plainSegments();
         const Segment s = segments[5];
         t->zoomBy(0.25, s.start); // wide enough to drag by frames
         const int y = t->trackRect(0).center().y();
@@ -294,30 +292,27 @@ private Q_SLOTS:
         QTest::mouseMove(t, QPoint(x + 20, y));
         const int dragged = int(std::lround(t->frameAtX(x + 20)));
         QVERIFY(dragged > s.start);
-        QCOMPARE(w.playhead(), dragged);
+        QCOMPARE(w->playhead(), dragged);
         QTest::mouseRelease(t, Qt::LeftButton, Qt::NoModifier, QPoint(x + 20, y));
-        QCOMPARE(w.currentEditor()->document().plainSegments()[5].start, dragged);
+        QCOMPARE(w->currentEditor()->document().plainSegments()[5].start, dragged);
     }
 
     // At 1366x768 (the window maximised to about 1366x730) no panel collapses and no transport
     // button is squeezed below its text; the position is in the status bar, whole.
     void smallScreenKeepsEveryPanelUsable()
     {
-        const QString ds = freshSample(QStringLiteral("small"));
-        MainWindow w{QString()};
-        QString error;
-        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
-        QVERIFY(w.selectStream(QStringLiteral("robot_001_right")));
-        w.resize(1366, 730);
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QVERIFY2(w.browser()->width() >= 240, qPrintable(QString::number(w.browser()->width())));
-        QVERIFY2(w.inspector()->width() >= 280, qPrintable(QString::number(w.inspector()->width())));
-        for (const QToolButton *b : w.findChildren<QToolButton *>())
+        auto w = windowOn(QStringLiteral("small"), QStringLiteral("robot_001_right"));
+        QVERIFY(w);
+        w->resize(1366, 730);
+        w->show();
+        QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+        QVERIFY2(w->browser()->width() >= 240, qPrintable(QString::number(w->browser()->width())));
+        QVERIFY2(w->inspector()->width() >= 280, qPrintable(QString::number(w->inspector()->width())));
+        for (const QToolButton *b : w->findChildren<QToolButton *>())
             if (b->isVisible() && b->defaultAction() && !b->defaultAction()->iconText().isEmpty())
                 QVERIFY2(b->width() >= b->minimumSizeHint().width(), qPrintable(b->defaultAction()->iconText()));
         bool positionInStatusBar = false;
-        for (const QLabel *l : w.statusBar()->findChildren<QLabel *>())
+        for (const QLabel *l : w->statusBar()->findChildren<QLabel *>())
             positionInStatusBar |= l->text().startsWith(QStringLiteral("frame 0 / ")) && l->width() >= l->sizeHint().width();
         QVERIFY(positionInStatusBar);
     }
