@@ -67,8 +67,8 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     m_tree->setModel(m_model);
     m_tree->setEditTriggers(QAbstractItemView::NoEditTriggers);
     m_tree->setUniformRowHeights(true);
-    // Names and frames whole; the status takes what is left and elides (every cell's tooltip is
-    // its whole text).
+    // Names and frames whole; the status takes what is left (on a narrow panel the rest is
+    // scrolled to, and every cell's tooltip is its whole text).
     m_tree->header()->setStretchLastSection(true);
     m_tree->header()->setSectionResizeMode(DatasetTreeModel::NameColumn, QHeaderView::ResizeToContents);
     m_tree->header()->setSectionResizeMode(DatasetTreeModel::FramesColumn, QHeaderView::ResizeToContents);
@@ -90,7 +90,6 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     m_position = new QLabel;
     m_position->setAccessibleName(tr("Position"));
     m_position->setTextInteractionFlags(Qt::TextSelectableByMouse);
-
     m_speed = new QComboBox;
     for (int q : PlaybackClock::kSpeedQuarters)
         m_speed->addItem(QStringLiteral("%1x").arg(q / 4.0), q);
