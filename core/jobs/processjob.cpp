@@ -61,11 +61,10 @@ void ProcessJob::readLines(QProcess::ProcessChannel channel)
         partial.remove(0, newline + 1);
         if (line.isEmpty())
             continue;
-        appendLog(logLine(line));
         // xtas prints its errors as "xtas COMMAND: message".
         if (channel == QProcess::StandardError && line.startsWith(QLatin1String("xtas ")) && line.contains(QLatin1String(": ")))
             m_lastError = line;
-        onLine(line);
+        appendLog(onLine(line));
     }
 }
 
@@ -77,10 +76,9 @@ void ProcessJob::flushPartialLines()
         m_partial[c].clear();
         if (line.isEmpty())
             continue;
-        appendLog(logLine(line));
         if (c == 1 && line.startsWith(QLatin1String("xtas ")) && line.contains(QLatin1String(": ")))
             m_lastError = line;
-        onLine(line);
+        appendLog(onLine(line));
     }
 }
 
@@ -116,23 +114,18 @@ TrainJob::TrainJob(QString title, QString program, QStringList arguments, QStrin
 {
 }
 
-QString TrainJob::logLine(const QString &line) const
-{
-    const std::optional<TrainEpochLine> e = parseTrainProgress(line);
-    return e ? trainProgressText(*e) : line;
-}
-
-void TrainJob::onLine(const QString &line)
+QString TrainJob::onLine(const QString &line)
 {
     const std::optional<TrainEpochLine> e = parseTrainProgress(line);
     if (!e)
-        return;
+        return line;
     m_history.push_back(*e);
     const int eta = int(e->etaSeconds);
     setProgress(e->epochs > 0 ? double(e->epoch) / e->epochs : -1,
                 tr("epoch %1/%2, loss %3, %4 left").arg(e->epoch).arg(e->epochs).arg(e->loss, 0, 'f', 3)
                     .arg(eta >= 60 ? tr("%1 min").arg(eta / 60) : tr("%1 s").arg(eta)));
     Q_EMIT epochFinished(*e);
+    return trainProgressText(*e);
 }
 
 } // namespace xtas

@@ -26,9 +26,9 @@ public:
 
 protected:
     void run() override;
-    virtual void onLine(const QString &line) { Q_UNUSED(line); }
-    // What the log shows of an output line (the line itself unless a job reads it for people).
-    virtual QString logLine(const QString &line) const { return line; }
+    // Handles one output line and returns what the log shows of it (the line itself, unless a job
+    // rewrites what it reads for people).
+    virtual QString onLine(const QString &line) { return line; }
 
 private:
     void readLines(QProcess::ProcessChannel channel);
@@ -57,8 +57,7 @@ Q_SIGNALS:
     void epochFinished(const xtas::TrainEpochLine &line);
 
 protected:
-    void onLine(const QString &line) override;
-    QString logLine(const QString &line) const override; // epoch lines as text, not JSON
+    QString onLine(const QString &line) override; // epoch lines logged as text, not JSON
 
 private:
     QString m_outBundle;
