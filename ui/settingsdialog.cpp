@@ -1,5 +1,7 @@
 #include "settingsdialog.h"
 
+#include "annotation/annotationworkspace.h"
+
 #include <QComboBox>
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
@@ -40,7 +42,7 @@ SettingsDialog::SettingsDialog(const WorkbenchSettings &settings, QWidget *paren
     for (const auto &[code, name] : WorkbenchSettings::languages())
         m_language->addItem(name, code);
     m_language->setCurrentIndex(std::max(0, m_language->findData(settings.language)));
-    const QString login = qEnvironmentVariable("USER", qEnvironmentVariable("USERNAME"));
+    const QString login = AnnotationWorkspace::loginName();
     m_annotator->setPlaceholderText(login.isEmpty() ? tr("your name (no login name is set)") : tr("empty: the login name, %1").arg(login));
     m_annotator->setToolTip(tr("Recorded as the author of every segment you edit"));
 

@@ -9,8 +9,10 @@ namespace xtas {
 
 AnnotationWorkspace::AnnotationWorkspace(RecoveryStore store, QObject *parent) : QObject(parent), m_store(std::move(store))
 {
-    m_author = qEnvironmentVariable("USER", qEnvironmentVariable("USERNAME"));
+    m_author = loginName();
 }
+
+QString AnnotationWorkspace::loginName() { return qEnvironmentVariable("USER", qEnvironmentVariable("USERNAME")); }
 
 AnnotationWorkspace::~AnnotationWorkspace() = default;
 

@@ -56,6 +56,8 @@ public:
     // After the user chose to discard: forget every recovery file of the open editors.
     void discardAllRecovery();
     void setAuthor(const QString &author);
+    // The author when nobody is named: the login name ($USER, else $USERNAME), maybe empty.
+    static QString loginName();
 
 Q_SIGNALS:
     void modifiedChanged(const QString &stream, bool modified);

@@ -1,5 +1,7 @@
 #include "settings/workbenchsettings.h"
 
+#include "annotation/annotationworkspace.h"
+
 namespace xtas {
 
 WorkbenchSettings WorkbenchSettings::load(QSettings &s)
@@ -67,7 +69,7 @@ void WorkbenchSettings::rememberDataset(const QString &folder)
 
 QString WorkbenchSettings::author() const
 {
-    return annotator.isEmpty() ? qEnvironmentVariable("USER", qEnvironmentVariable("USERNAME")) : annotator;
+    return annotator.isEmpty() ? AnnotationWorkspace::loginName() : annotator;
 }
 
 QList<std::pair<QString, QString>> WorkbenchSettings::languages()

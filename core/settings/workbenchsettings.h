@@ -27,7 +27,7 @@ struct WorkbenchSettings {
     static constexpr int kRecentDatasets = 8;
     // Puts `folder` first in recentDatasets (once), dropping the oldest beyond the limit.
     void rememberDataset(const QString &folder);
-    // The author of edits: the annotator's name, else the login name ($USER, $USERNAME).
+    // The author of edits: the annotator's name, else AnnotationWorkspace::loginName().
     QString author() const;
 
     static WorkbenchSettings load(QSettings &settings);
