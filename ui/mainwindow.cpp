@@ -40,6 +40,15 @@
 
 namespace xtas {
 
+namespace {
+// "Save Annotation (Ctrl+S)": the action's text without mnemonic and ellipsis, and its key.
+void showShortcutInTooltip(QAction *a)
+{
+    a->setToolTip(QStringLiteral("%1 (%2)").arg(QString(a->text()).remove(QLatin1Char('&')).remove(QStringLiteral("...")),
+                                                 a->shortcut().toString(QKeySequence::NativeText)));
+}
+} // namespace
+
 MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore recovery)
     : QMainWindow(parent), m_sampleFolder(std::move(sampleFolder)), m_workspace(new AnnotationWorkspace(std::move(recovery), this)),
       m_undoGroup(new QUndoGroup(this)), m_model(new DatasetTreeModel(this))
@@ -180,8 +189,7 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     // Every shortcut in its action's tooltip (menus show them; buttons and toolbars do not).
     for (QAction *a : findChildren<QAction *>())
         if (!a->shortcut().isEmpty())
-            a->setToolTip(QStringLiteral("%1 (%2)").arg(QString(a->text()).remove(QLatin1Char('&')).remove(QStringLiteral("...")),
-                                                         a->shortcut().toString(QKeySequence::NativeText)));
+            showShortcutInTooltip(a);
 
     connect(m_tree->selectionModel(), &QItemSelectionModel::currentChanged, this, &MainWindow::showSelection);
     connect(m_tree, &QTreeView::activated, this, [this] { m_timeline->setFocus(); }); // Enter: start annotating
@@ -204,7 +212,7 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
         QAction *play = action(QStringLiteral("play"));
         play->setText(playing ? tr("Pause") : tr("Play"));
         play->setIconText(play->text());
-        play->setToolTip(QStringLiteral("%1 (%2)").arg(play->text(), play->shortcut().toString(QKeySequence::NativeText)));
+        showShortcutInTooltip(play);
     });
     m_reviewPanel->setGroundTruthLookup([this](const QString &stream, int frame) {
         const AnnotationEditor *e = m_workspace->openEditor(stream);

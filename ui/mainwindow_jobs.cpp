@@ -24,7 +24,6 @@
 #include <QJsonObject>
 #include <QLabel>
 #include <QMenuBar>
-#include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QTimer>
@@ -115,8 +114,7 @@ void MainWindow::openSettingsDialog()
     const WorkbenchSettings next = dialog.settings();
     const bool languageChanged = next.language != m_settings.language;
     applySettings(next);
-    QSettings store;
-    m_settings.save(store);
+    saveSettings();
     if (languageChanged)
         m_status->setText(tr("The language changes when the workbench is started again."));
 }

@@ -154,13 +154,7 @@ void TimelineWidget::zoomBy(double factor, double anchorFrame)
     update();
 }
 
-void TimelineWidget::panBy(double pixels)
-{
-    m_first += pixels * m_fpp;
-    clampView();
-    Q_EMIT viewChanged();
-    update();
-}
+void TimelineWidget::panBy(double pixels) { setFirstFrame(m_first + pixels * m_fpp); }
 
 double TimelineWidget::visibleFrames() const { return std::max(1, width() - kNameWidth) * m_fpp; }
 
