@@ -1,8 +1,10 @@
-// AnnotationDocument: provenance, JSON round trip, atomic save, groundTruth export/import.
+// AnnotationDocument: provenance, JSON round trip, review state, atomic save, groundTruth
+// export/import.
 #include "data/annotationdocument.h"
 #include "testutil.h"
 
 #include <QTemporaryDir>
+#include <QTimeZone>
 #include <QtTest>
 
 using namespace xtas;
@@ -46,6 +48,56 @@ private Q_SLOTS:
         QVERIFY(doc.toJson(vocab()).contains("\"label\": \"b\""));
     }
 
+    void reviewStateRoundTripsAndOldFilesAreInProgress()
+    {
+        AnnotationDocument doc = AnnotationDocument::fromLabels(QStringLiteral("s"), {0, 1}, Provenance::Human, QStringLiteral("ann"), kTime);
+        // Never set: no "state" in the file at all, as before it existed.
+        QVERIFY(!doc.toJson(vocab()).contains("\"state"));
+        for (const AnnotationState state : {AnnotationState::Done, AnnotationState::Approved, AnnotationState::InProgress}) {
+            doc.state = state;
+            doc.stateAuthor = QStringLiteral("reviewer");
+            doc.stateTime = kTime.toTimeZone(QTimeZone(3600)); // written as UTC
+            const QByteArray json = doc.toJson(vocab());
+            QVERIFY2(json.contains(QByteArray("\"state\": \"") + annotationStateName(state).toUtf8() + '"'), json.constData());
+            QVERIFY2(json.contains("\"state_time\": \"2026-12-01T10:20:30.456Z\""), json.constData());
+            auto back = AnnotationDocument::fromJson(json, QStringLiteral("x.json"), vocab());
+            QVERIFY2(back.ok(), qPrintable(back.error()));
+            QCOMPARE(back->state, state);
+            QCOMPARE(back->stateAuthor, QStringLiteral("reviewer"));
+            QCOMPARE(back->stateTime, kTime);
+            QCOMPARE(back->stateTime.timeSpec(), Qt::UTC);
+        }
+        QCOMPARE(annotationStateName(AnnotationState::InProgress), QStringLiteral("in progress"));
+        // A file of before: in progress, nobody, no time.
+        auto old = AnnotationDocument::fromJson(R"({"schema": "xtas-annotation", "schema_version": 1, "stream": "s", "frames": 2,
+                                                   "segments": [{"start": 0, "end": 2, "label": "a"}]})", QStringLiteral("old.json"), vocab());
+        QVERIFY2(old.ok(), qPrintable(old.error()));
+        QCOMPARE(old->state, AnnotationState::InProgress);
+        QVERIFY(old->stateAuthor.isEmpty());
+        QVERIFY(!old->stateTime.isValid());
+    }
+
+    void readStateReadsOnlyTheState()
+    {
+        QTemporaryDir dir;
+        const QString path = dir.filePath(QStringLiteral("s.json"));
+        AnnotationDocument doc = AnnotationDocument::fromLabels(QStringLiteral("s"), {0, 1}, Provenance::Human, {}, kTime);
+        QVERIFY(doc.save(path, vocab()).ok());
+        QCOMPARE(AnnotationDocument::readState(path), std::optional<AnnotationState>(AnnotationState::InProgress));
+        doc.state = AnnotationState::Approved;
+        QVERIFY(doc.save(path, vocab()).ok());
+        QCOMPARE(AnnotationDocument::readState(path), std::optional<AnnotationState>(AnnotationState::Approved));
+        // Without the vocabulary: a label it does not know does not matter here.
+        test::writeFile(path, R"({"schema": "xtas-annotation", "frames": 1, "segments": [{"start": 0, "end": 1, "label": "zz"}], "state": "done"})");
+        QCOMPARE(AnnotationDocument::readState(path), std::optional<AnnotationState>(AnnotationState::Done));
+        for (const QByteArray &broken : {QByteArray("{"), QByteArray(R"({"schema": "other", "state": "done"})"),
+                                         QByteArray(R"({"schema": "xtas-annotation", "state": "finished"})")}) {
+            test::writeFile(path, broken);
+            QVERIFY2(!AnnotationDocument::readState(path).has_value(), broken.constData());
+        }
+        QVERIFY(!AnnotationDocument::readState(dir.filePath(QStringLiteral("missing.json"))).has_value());
+    }
+
     void labelsAreStoredByName()
     {
         // A mapping whose order changed still reads the same actions.
@@ -70,6 +122,12 @@ private Q_SLOTS:
                              << QStringLiteral("do not tile the stream: segment 1 starts at frame 3");
         QTest::newRow("source") << QByteArray(R"({"schema": "xtas-annotation", "frames": 2, "segments": [{"start": 0, "end": 2, "label": "a", "source": "robot"}]})")
                                 << QStringLiteral("unknown source \"robot\"");
+        QTest::newRow("state") << QByteArray(R"({"schema": "xtas-annotation", "frames": 2, "segments": [{"start": 0, "end": 2, "label": "a"}], "state": "finished"})")
+                               << QStringLiteral("x.json: unknown state \"finished\" (\"in progress\", \"done\" or \"approved\")");
+        QTest::newRow("state number") << QByteArray(R"({"schema": "xtas-annotation", "frames": 2, "segments": [{"start": 0, "end": 2, "label": "a"}], "state": 2})")
+                                      << QStringLiteral("x.json: unknown state 2 (");
+        QTest::newRow("state time") << QByteArray(R"({"schema": "xtas-annotation", "frames": 2, "segments": [{"start": 0, "end": 2, "label": "a"}], "state": "done", "state_time": "yesterday"})")
+                                    << QStringLiteral("x.json: \"state_time\" is not an ISO 8601 date");
     }
     void loadErrors()
     {

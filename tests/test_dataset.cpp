@@ -1,4 +1,6 @@
-// Dataset: dataset.json read/write, MS-TCN folders (hand-made and GTEA), the split-leak guard.
+// Dataset: dataset.json read/write, MS-TCN folders (hand-made and GTEA), the split-leak guard,
+// the annotation status of a stream.
+#include "data/annotationdocument.h"
 #include "data/dataset.h"
 #include "data/datasetmanifest.h"
 #include "data/labelfile.h"
@@ -236,6 +238,38 @@ private Q_SLOTS:
         auto leak = Dataset::open(dir.path());
         QVERIFY(!leak.ok());
         QVERIFY2(leak.error().contains(QStringLiteral("demonstration r1")), qPrintable(leak.error()));
+    }
+
+    // The browser's status: the review state of the saved annotation document, a document that
+    // cannot be read a draft.
+    void annotationStatusFollowsTheSavedState()
+    {
+        QTemporaryDir dir;
+        const Vocabulary v({QStringLiteral("a"), QStringLiteral("b")});
+        QVERIFY(v.writeMapping(dir.filePath(QStringLiteral("mapping.txt"))).ok());
+        QVERIFY(writeLabelFile(dir.filePath(QStringLiteral("groundTruth/h1.txt")), {0, 1}, v).ok());
+        QVERIFY(writeSplitBundle(dir.filePath(QStringLiteral("splits/hand_train.bundle")), {QStringLiteral("h1")}).ok());
+        auto ds = Dataset::open(dir.path());
+        QVERIFY2(ds.ok(), qPrintable(ds.error()));
+        const StreamRef ref = ds->find(QStringLiteral("h1"));
+        QCOMPARE(ds->annotationStatus(ref), AnnotationStatus::GroundTruth);
+        AnnotationDocument doc = AnnotationDocument::fromLabels(QStringLiteral("h1"), {0, 1}, Provenance::Human, {}, QDateTime());
+        QVERIFY(doc.save(ds->annotationPath(ref), v).ok());
+        QCOMPARE(ds->annotationStatus(ref), AnnotationStatus::Draft);
+        doc.state = AnnotationState::Done;
+        QVERIFY(doc.save(ds->annotationPath(ref), v).ok());
+        QCOMPARE(ds->annotationStatus(ref), AnnotationStatus::Done);
+        doc.state = AnnotationState::Approved;
+        QVERIFY(doc.save(ds->annotationPath(ref), v).ok());
+        QCOMPARE(ds->annotationStatus(ref), AnnotationStatus::Approved);
+        doc.state = AnnotationState::InProgress;
+        doc.stateAuthor = QStringLiteral("ann"); // put back in progress by someone
+        QVERIFY(doc.save(ds->annotationPath(ref), v).ok());
+        QCOMPARE(ds->annotationStatus(ref), AnnotationStatus::Draft);
+        test::writeFile(ds->annotationPath(ref), R"({"schema": "xtas-annotation", "state": "finished"})");
+        QCOMPARE(ds->annotationStatus(ref), AnnotationStatus::Draft);
+        test::writeFile(ds->annotationPath(ref), "{ not json");
+        QCOMPARE(ds->annotationStatus(ref), AnnotationStatus::Draft);
     }
 
     void msTcnFolderVideoLinkedOutsideIsRefused()

@@ -15,6 +15,8 @@ QString DatasetTreeModel::statusText(AnnotationStatus status)
     case AnnotationStatus::None: return tr("not annotated");
     case AnnotationStatus::GroundTruth: return tr("ground truth");
     case AnnotationStatus::Draft: return tr("draft");
+    case AnnotationStatus::Done: return tr("done");
+    case AnnotationStatus::Approved: return tr("approved");
     }
     return QString();
 }

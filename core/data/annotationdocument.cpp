@@ -32,6 +32,45 @@ bool parseProvenance(const QString &text, Provenance *out)
     return false;
 }
 
+QString annotationStateName(AnnotationState s)
+{
+    switch (s) {
+    case AnnotationState::InProgress: return QStringLiteral("in progress");
+    case AnnotationState::Done: return QStringLiteral("done");
+    case AnnotationState::Approved: return QStringLiteral("approved");
+    }
+    return QString();
+}
+
+bool parseAnnotationState(const QString &text, AnnotationState *out)
+{
+    for (AnnotationState s : {AnnotationState::InProgress, AnnotationState::Done, AnnotationState::Approved})
+        if (annotationStateName(s) == text) {
+            *out = s;
+            return true;
+        }
+    return false;
+}
+
+namespace {
+
+// "state" absent: in progress (files written before it existed). Anything else must be one of the
+// three names; the error is without the file name, which the caller puts in front.
+Expected<AnnotationState> stateOf(const QJsonObject &root)
+{
+    const QJsonValue value = root.value(QStringLiteral("state"));
+    AnnotationState state = AnnotationState::InProgress;
+    if (value.isUndefined())
+        return state;
+    if (!value.isString() || !parseAnnotationState(value.toString(), &state))
+        // The value as the file has it: "finished" in quotes, a number or true without.
+        return makeError(QStringLiteral("unknown state %1 (\"in progress\", \"done\" or \"approved\")")
+                             .arg(QString::fromUtf8(QJsonDocument(QJsonArray{value}).toJson(QJsonDocument::Compact)).mid(1).chopped(1)));
+    return state;
+}
+
+} // namespace
+
 bool AnnotatedSegment::operator==(const AnnotatedSegment &o) const
 {
     return start == o.start && end == o.end && label == o.label && source == o.source && author == o.author &&
@@ -116,6 +155,14 @@ QByteArray AnnotationDocument::toJson(const Vocabulary &vocabulary) const
         }
         root.insert(QStringLiteral("mistakes"), list);
     }
+    // Left out while in progress and unset, so such a file reads as it did before "state" existed.
+    if (state != AnnotationState::InProgress || !stateAuthor.isEmpty() || stateTime.isValid()) {
+        root.insert(QStringLiteral("state"), annotationStateName(state));
+        if (!stateAuthor.isEmpty())
+            root.insert(QStringLiteral("state_author"), stateAuthor);
+        if (stateTime.isValid())
+            root.insert(QStringLiteral("state_time"), stateTime.toUTC().toString(Qt::ISODateWithMs));
+    }
     return QJsonDocument(root).toJson(QJsonDocument::Indented);
 }
 
@@ -186,6 +233,16 @@ Expected<AnnotationDocument> AnnotationDocument::fromJson(const QByteArray &json
         }
         out.mistakes.push_back(std::move(m));
     }
+    Expected<AnnotationState> state = stateOf(root);
+    if (!state)
+        return makeError(QStringLiteral("%1: %2").arg(fileName, state.error()));
+    out.state = *state;
+    out.stateAuthor = root.value(QStringLiteral("state_author")).toString();
+    if (root.contains(QStringLiteral("state_time"))) {
+        out.stateTime = QDateTime::fromString(root.value(QStringLiteral("state_time")).toString(), Qt::ISODateWithMs);
+        if (!out.stateTime.isValid())
+            return makeError(QStringLiteral("%1: \"state_time\" is not an ISO 8601 date").arg(fileName));
+    }
     return out;
 }
 
@@ -202,6 +259,25 @@ Expected<AnnotationDocument> AnnotationDocument::load(const QString &path, const
     if (!bytes)
         return Error{bytes.error()};
     return fromJson(*bytes, path, vocabulary);
+}
+
+std::optional<AnnotationState> AnnotationDocument::readState(const QString &path)
+{
+    const auto bytes = readWholeFile(path);
+    if (!bytes)
+        return std::nullopt;
+    QJsonParseError parseError;
+    const QJsonDocument doc = QJsonDocument::fromJson(*bytes, &parseError);
+    if (parseError.error != QJsonParseError::NoError || !doc.isObject())
+        return std::nullopt;
+    const QJsonObject root = doc.object();
+    if (root.value(QStringLiteral("schema")).toString() != QLatin1String("xtas-annotation")
+        || root.value(QStringLiteral("schema_version")).toInt() > kAnnotationSchemaVersion)
+        return std::nullopt;
+    const Expected<AnnotationState> state = stateOf(root);
+    if (!state)
+        return std::nullopt;
+    return *state;
 }
 
 Expected<void> AnnotationDocument::exportGroundTruth(const QString &path, const Vocabulary &vocabulary) const

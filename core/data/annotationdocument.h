@@ -1,7 +1,7 @@
 #pragma once
 // AnnotationDocument: the annotation of one stream as segments that tile [0, frames), each with
-// a label (or unlabelled) and its provenance: who or what set it and when, and the mistakes a
-// reviewer confirmed in it. Saved atomically as
+// a label (or unlabelled) and its provenance: who or what set it and when, the mistakes a
+// reviewer confirmed in it, and its review state (in progress, done, approved). Saved atomically as
 // JSON (labels by name, so a reordered mapping cannot silently change them); exported to and
 // imported from MS-TCN groundTruth .txt.
 
@@ -12,6 +12,7 @@
 #include <QDateTime>
 #include <QString>
 
+#include <optional>
 #include <vector>
 
 namespace xtas {
@@ -47,6 +48,13 @@ struct AnnotatedMistake {
     }
 };
 
+// How far the review of a stream's annotation has come: an annotator marks it done, a reviewer
+// approves it. Saved as "state" ("in progress", "done", "approved"; absent means in progress, so
+// files written before it existed read as in progress).
+enum class AnnotationState { InProgress, Done, Approved };
+QString annotationStateName(AnnotationState s);
+bool parseAnnotationState(const QString &text, AnnotationState *out);
+
 inline constexpr int kAnnotationSchemaVersion = 1;
 
 class AnnotationDocument {
@@ -55,6 +63,9 @@ public:
     int frameCount = 0;
     std::vector<AnnotatedSegment> segments;
     std::vector<AnnotatedMistake> mistakes; // confirmed in review; saved as "mistakes" (absent when none)
+    AnnotationState state = AnnotationState::InProgress;
+    QString stateAuthor; // who set `state` ("state_author"; empty when nobody did)
+    QDateTime stateTime; // when, UTC ("state_time")
 
     // One segment per maximal run of `labels`, all with the same provenance.
     static AnnotationDocument fromLabels(const QString &stream, const FrameLabels &labels, Provenance source,
@@ -73,6 +84,10 @@ public:
                                                  const Vocabulary &vocabulary);
     Expected<void> save(const QString &path, const Vocabulary &vocabulary) const;
     static Expected<AnnotationDocument> load(const QString &path, const Vocabulary &vocabulary);
+    // Only the review state of annotations/<stream>.json, without reading its segments (the
+    // dataset browser's status); nullopt when the file cannot be read or is not an annotation
+    // document with a known state.
+    static std::optional<AnnotationState> readState(const QString &path);
 
     // groundTruth .txt, one label per frame; refuses (naming the frames) while frames are unlabelled.
     Expected<void> exportGroundTruth(const QString &path, const Vocabulary &vocabulary) const;

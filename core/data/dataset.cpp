@@ -1,5 +1,6 @@
 #include "data/dataset.h"
 
+#include "data/annotationdocument.h"
 #include "data/datasetmanifest.h"
 #include "data/finitecheck.h"
 #include "data/labelfile.h"
@@ -144,8 +145,14 @@ QString Dataset::annotationPath(StreamRef ref) const
 
 AnnotationStatus Dataset::annotationStatus(StreamRef ref) const
 {
-    if (QFileInfo::exists(annotationPath(ref)))
+    if (const QString path = annotationPath(ref); QFileInfo::exists(path)) {
+        switch (AnnotationDocument::readState(path).value_or(AnnotationState::InProgress)) {
+        case AnnotationState::Done: return AnnotationStatus::Done;
+        case AnnotationState::Approved: return AnnotationStatus::Approved;
+        case AnnotationState::InProgress: break;
+        }
         return AnnotationStatus::Draft;
+    }
     const StreamInfo &s = stream(ref);
     if (!s.labels.isEmpty() && QFileInfo::exists(absolutePath(s.labels)))
         return AnnotationStatus::GroundTruth;

@@ -57,8 +57,9 @@ struct Demonstration {
     QJsonObject notes; // free-form metadata (e.g. the synthetic generator's mistakes)
 };
 
-// How far the annotation of a stream has come, for the dataset browser.
-enum class AnnotationStatus { None, GroundTruth, Draft };
+// How far the annotation of a stream has come, for the dataset browser: Done and Approved are the
+// review state of its annotation document (AnnotationState), Draft one in progress.
+enum class AnnotationStatus { None, GroundTruth, Draft, Done, Approved };
 
 struct StreamRef {
     int demo = -1;
@@ -95,7 +96,8 @@ public:
 
     // annotations/<stream>.json: the editable annotation document of a stream.
     QString annotationPath(StreamRef ref) const;
-    // Draft when an annotation document exists, GroundTruth when only a label file does.
+    // When an annotation document exists, its state: Done, Approved, else Draft (in progress, or
+    // a file that cannot be read); GroundTruth when only a label file does.
     AnnotationStatus annotationStatus(StreamRef ref) const;
 
     Expected<FrameLabels> loadLabels(StreamRef ref) const;
