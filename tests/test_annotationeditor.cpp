@@ -229,6 +229,101 @@ private Q_SLOTS:
         QCOMPARE(plain(e), threeSegments().plainSegments());
     }
 
+    // Done and approved are undo steps saved with the document; an edit of the labels after them
+    // puts the document back in progress in its own step, so undoing the edit brings them back.
+    void markingDoneAndApprovedIsAnUndoStep()
+    {
+        QTemporaryDir dir;
+        const QString path = dir.filePath(QStringLiteral("annotations/s.json"));
+        AnnotationEditor e(m_vocab, threeSegments(), path);
+        e.setAuthor(QStringLiteral("ann"));
+        QCOMPARE(e.document().state, AnnotationState::InProgress);
+        QVERIFY(e.setState(AnnotationState::Done).ok());
+        QCOMPARE(e.document().state, AnnotationState::Done);
+        QCOMPARE(e.document().stateAuthor, QStringLiteral("ann"));
+        QVERIFY(qAbs(e.document().stateTime.secsTo(QDateTime::currentDateTimeUtc())) < 60);
+        QCOMPARE(e.document().stateTime.timeSpec(), Qt::UTC);
+        QCOMPARE(e.undoStack()->count(), 1);
+        QVERIFY(e.isModified());
+        QVERIFY(e.setState(AnnotationState::Done).ok()); // so already: no second step
+        QCOMPARE(e.undoStack()->count(), 1);
+        QVERIFY(e.setState(AnnotationState::Approved, QStringLiteral("rev")).ok());
+        QCOMPARE(e.document().stateAuthor, QStringLiteral("rev"));
+        QCOMPARE(plain(e), threeSegments().plainSegments()); // the labels are untouched
+        QVERIFY(e.save().ok());
+        auto saved = AnnotationDocument::load(path, m_vocab);
+        QVERIFY2(saved.ok(), qPrintable(saved.error()));
+        QCOMPARE(saved->state, AnnotationState::Approved);
+        QCOMPARE(saved->stateAuthor, QStringLiteral("rev"));
+        e.undoStack()->undo();
+        QCOMPARE(e.document().state, AnnotationState::Done);
+        QCOMPARE(e.document().stateAuthor, QStringLiteral("ann"));
+        e.undoStack()->undo();
+        QCOMPARE(e.document().state, AnnotationState::InProgress);
+        e.undoStack()->redo();
+        e.undoStack()->redo();
+        QCOMPARE(e.document().state, AnnotationState::Approved);
+        QVERIFY(!e.isModified()); // back where it was saved
+    }
+
+    void editingAnApprovedAnnotationPutsItBackInProgress()
+    {
+        AnnotationEditor e(m_vocab, threeSegments(), QString());
+        QVERIFY(e.setState(AnnotationState::Approved, QStringLiteral("rev")).ok());
+        const int steps = e.undoStack()->count();
+        QVERIFY(e.relabel(1, 5).ok());
+        QCOMPARE(e.undoStack()->count(), steps + 1); // one step: the edit and the lost approval
+        QCOMPARE(e.document().state, AnnotationState::InProgress);
+        QVERIFY(e.document().stateAuthor.isEmpty());
+        QVERIFY(!e.document().stateTime.isValid());
+        e.undoStack()->undo();
+        QCOMPARE(e.document().state, AnnotationState::Approved);
+        QCOMPARE(e.document().stateAuthor, QStringLiteral("rev"));
+        QCOMPARE(e.document().segments[1].label, 2);
+        e.undoStack()->redo();
+        QCOMPARE(e.document().state, AnnotationState::InProgress);
+        e.undoStack()->undo();
+        // Every kind of edit does so; a gesture that changes nothing keeps it.
+        const std::function<Expected<void>()> edits[] = {
+            [&] { return e.moveBoundary(1, 40); }, [&] { return e.split(50); }, [&] { return e.merge(0, true); },
+            [&] { return e.remove(1); }, [&] { return e.assign(10, 20, 4, Provenance::Vlm, QStringLiteral("accept")); }};
+        for (const auto &edit : edits) {
+            QVERIFY(edit().ok());
+            QCOMPARE(e.document().state, AnnotationState::InProgress);
+            e.undoStack()->undo();
+            QCOMPARE(e.document().state, AnnotationState::Approved);
+        }
+        QVERIFY(e.relabel(1, 2).ok()); // its own label: nothing changes
+        QCOMPARE(e.document().state, AnnotationState::Approved);
+        // A confirmed mistake is a change of what was approved; a step that changes nothing is not.
+        AnnotationDocument withMistake = e.document();
+        withMistake.mistakes.push_back({QStringLiteral("skipped_step"), QString(), 10, 20, QString(), QStringLiteral("rev"), QDateTime()});
+        QVERIFY(e.pushStep(withMistake, QStringLiteral("Confirm"), {}).ok());
+        QCOMPARE(e.document().state, AnnotationState::InProgress);
+        e.undoStack()->undo();
+        QVERIFY(e.pushStep(std::nullopt, QStringLiteral("Reject"), {}).ok());
+        QCOMPARE(e.document().state, AnnotationState::Approved);
+        // An import says nothing of the state: the same labels keep it, others put it in progress.
+        AnnotationDocument same = e.document();
+        same.state = AnnotationState::InProgress;
+        same.stateAuthor.clear();
+        same.stateTime = QDateTime();
+        QVERIFY(e.replace(same, QStringLiteral("Import same")).ok());
+        QCOMPARE(e.document().state, AnnotationState::Approved);
+        FrameLabels other = threeSegments().labels();
+        other[0] = 4;
+        QVERIFY(e.replace(AnnotationDocument::fromLabels(QStringLiteral("s"), other, Provenance::Import, {}, QDateTime()), QStringLiteral("Import")).ok());
+        QCOMPARE(e.document().state, AnnotationState::InProgress);
+        e.undoStack()->undo();
+        // A recovered autosave brings its own state, even with the same labels.
+        AnnotationDocument recovered = e.document();
+        recovered.state = AnnotationState::Done;
+        recovered.stateAuthor = QStringLiteral("ann");
+        QVERIFY(e.replace(recovered, QStringLiteral("Recover")).ok());
+        QCOMPARE(e.document().state, AnnotationState::Done);
+        QCOMPARE(e.document().stateAuthor, QStringLiteral("ann"));
+    }
+
     void reviewQueueSortsByUncertaintyAndKeepsDecisions()
     {
         const int C = m_vocab.size();

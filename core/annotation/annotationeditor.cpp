@@ -33,6 +33,44 @@ private:
     AnnotationEditor::SideEffect m_effect;
 };
 
+bool sameLabels(const AnnotationDocument &a, const AnnotationDocument &b)
+{
+    return a.frameCount == b.frameCount && a.segments == b.segments;
+}
+
+bool sameContent(const AnnotationDocument &a, const AnnotationDocument &b)
+{
+    return sameLabels(a, b) && a.mistakes == b.mistakes;
+}
+
+bool sameState(const AnnotationDocument &a, const AnnotationDocument &b)
+{
+    return a.state == b.state && a.stateAuthor == b.stateAuthor && a.stateTime == b.stateTime;
+}
+
+// A step that changes what was marked done or approved (and does not set a state of its own, as a
+// recovered autosave does) puts the document back in progress.
+void resetStaleState(const AnnotationDocument &before, AnnotationDocument &after)
+{
+    if (after.state != AnnotationState::InProgress && !sameContent(before, after) && sameState(before, after)) {
+        after.state = AnnotationState::InProgress;
+        after.stateAuthor.clear();
+        after.stateTime = QDateTime();
+    }
+}
+
+// A document that says nothing of its state (an import from a label file or another tool) takes
+// over the current one; one that does (a recovered autosave) keeps its own.
+AnnotationDocument withStateOf(const AnnotationDocument &current, AnnotationDocument doc)
+{
+    if (doc.state == AnnotationState::InProgress && doc.stateAuthor.isEmpty() && !doc.stateTime.isValid()) {
+        doc.state = current.state;
+        doc.stateAuthor = current.stateAuthor;
+        doc.stateTime = current.stateTime;
+    }
+    return doc;
+}
+
 } // namespace
 
 AnnotationEditor::AnnotationEditor(const Vocabulary &vocabulary, const AnnotationDocument &doc, QString savePath, QObject *parent)
@@ -58,8 +96,9 @@ Expected<void> AnnotationEditor::push(Expected<AnnotationDocument> next, const Q
 {
     if (!next)
         return makeError(next.error());
-    if (next->segments == document().segments && next->frameCount == document().frameCount)
+    if (sameLabels(*next, document()) && sameState(*next, document()))
         return {}; // a gesture that changed nothing is not an undo step
+    resetStaleState(document(), *next);
     m_undo->push(new DocumentCommand(this, document(), std::move(*next), text));
     return {};
 }
@@ -115,7 +154,26 @@ Expected<void> AnnotationEditor::pushStep(std::optional<AnnotationDocument> next
     AnnotationDocument after = next ? std::move(*next) : document();
     if (const QString bad = after.checkConsistency(); !bad.isEmpty() || after.frameCount != document().frameCount)
         return makeError(tr("%1: the segments do not tile the stream: %2").arg(text, bad));
+    resetStaleState(document(), after);
     m_undo->push(new DocumentCommand(this, document(), std::move(after), text, std::move(effect)));
+    return {};
+}
+
+Expected<void> AnnotationEditor::setState(AnnotationState state, const QString &author)
+{
+    if (state == document().state)
+        return {};
+    AnnotationDocument next = document();
+    next.state = state;
+    next.stateAuthor = author.isEmpty() ? m_author : author;
+    next.stateTime = QDateTime::currentDateTimeUtc();
+    QString text;
+    switch (state) {
+    case AnnotationState::InProgress: text = tr("Mark %1 in progress").arg(stream()); break;
+    case AnnotationState::Done: text = tr("Mark %1 done").arg(stream()); break;
+    case AnnotationState::Approved: text = tr("Approve %1").arg(stream()); break;
+    }
+    m_undo->push(new DocumentCommand(this, document(), std::move(next), text));
     return {};
 }
 
@@ -126,7 +184,7 @@ Expected<void> AnnotationEditor::replace(const AnnotationDocument &doc, const QS
                              .arg(what, doc.stream).arg(doc.frameCount).arg(document().stream).arg(document().frameCount));
     if (const QString bad = doc.checkConsistency(); !bad.isEmpty())
         return makeError(tr("%1: the segments do not tile the stream: %2").arg(what, bad));
-    return push(doc, what);
+    return push(withStateOf(document(), doc), what);
 }
 
 Expected<void> AnnotationEditor::save()
@@ -149,7 +207,7 @@ Expected<void> AnnotationEditor::importGroundTruth(const QString &path)
         return makeError(doc.error());
     if (doc->frameCount != document().frameCount)
         return makeError(tr("%1: %2 frames, but stream %3 has %4").arg(path).arg(doc->frameCount).arg(stream()).arg(document().frameCount));
-    return push(std::move(*doc), tr("Import %1").arg(path));
+    return push(withStateOf(document(), std::move(*doc)), tr("Import %1").arg(path));
 }
 
 } // namespace xtas

@@ -51,6 +51,11 @@ public:
     Expected<void> pushStep(std::optional<AnnotationDocument> next, const QString &text, SideEffect effect);
     // Replaces the whole document (an import or a recovered autosave), as one undo step.
     Expected<void> replace(const AnnotationDocument &doc, const QString &what);
+    // Marks the annotation done, approved or back in progress, by `author` (empty: author()) now,
+    // as one undo step; nothing when it is in that state already. Any later step that changes the
+    // segments or the mistakes puts a done or approved document back in progress (in that same
+    // step, so undoing it brings the approval back): an approval is of the labels it saw.
+    Expected<void> setState(AnnotationState state, const QString &author = QString());
 
     Expected<void> save();
     Expected<void> exportGroundTruth(const QString &path) const;

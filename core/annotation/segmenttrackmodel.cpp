@@ -38,6 +38,9 @@ void SegmentTrackModel::setDocument(const AnnotationDocument &next)
     m_doc.stream = doc.stream;
     m_doc.frameCount = doc.frameCount;
     m_doc.mistakes = doc.mistakes; // not rows of the model, but part of the document
+    m_doc.state = doc.state; // done / approved, and who set it when
+    m_doc.stateAuthor = doc.stateAuthor;
+    m_doc.stateTime = doc.stateTime;
     for (int i = 0; i < common; ++i)
         m_doc.segments[std::size_t(first + i)] = after[std::size_t(first + i)];
     if (common > 0)
