@@ -1,6 +1,8 @@
 // The workbench between sessions and its small courtesies (issue 16): the annotator's name as
 // the author of edits, recent datasets, picking up where the last session stopped, status
-// messages for undo and redo, and shortcuts in tooltips. Settings go to a temporary folder.
+// messages for undo and redo, shortcuts in tooltips, and a stream marked done or approved.
+// Settings go to a temporary folder.
+#include "datasettreemodel.h"
 #include "inspectorpanel.h"
 #include "jobs/jobqueue.h"
 #include "jobs/threadjob.h"
@@ -193,6 +195,79 @@ private Q_SLOTS:
         QVERIFY2(statusOf(*w).startsWith(QStringLiteral("Undone: ")) && statusOf(*w).contains(what), qPrintable(statusOf(*w) + " / " + what));
         w->action(QStringLiteral("redo"))->trigger();
         QVERIFY2(statusOf(*w).startsWith(QStringLiteral("Redone: ")) && statusOf(*w).contains(what), qPrintable(statusOf(*w)));
+    }
+
+    // Issue 16: an annotator marks a stream done (Ctrl+D), a reviewer approves it (Ctrl+Shift+D);
+    // saved with the annotation, shown in the inspector and, once saved, in the browser.
+    void streamMarkedDoneIsDoneInTheBrowserAfterReopening()
+    {
+        auto w = windowOn(QStringLiteral("done"), QStringLiteral("robot_001_left"));
+        QVERIFY(w);
+        WorkbenchSettings s = w->settings();
+        s.annotator = QStringLiteral("Ada");
+        w->applySettings(s);
+        QAction *done = w->action(QStringLiteral("markDone"));
+        QAction *approve = w->action(QStringLiteral("approveStream"));
+        QVERIFY(done && approve);
+        QCOMPARE(done->shortcut(), QKeySequence(Qt::CTRL | Qt::Key_D));
+        QCOMPARE(approve->shortcut(), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_D));
+        for (QAction *a : w->findChildren<QAction *>()) // no other action has these keys
+            if (a != done && a != approve)
+                for (const QKeySequence &key : a->shortcuts())
+                    QVERIFY2(key != done->shortcut() && key != approve->shortcut(), qPrintable(a->objectName()));
+        done->trigger();
+        QCOMPARE(w->currentEditor()->document().state, AnnotationState::Done);
+        QCOMPARE(w->currentEditor()->document().stateAuthor, QStringLiteral("Ada"));
+        QVERIFY(done->isChecked());
+        QVERIFY(!approve->isChecked());
+        QVERIFY2(w->inspector()->summaryText().contains(QStringLiteral("Annotation: done by Ada")), qPrintable(w->inspector()->summaryText()));
+        // Approved, then the same action again: back in progress; undo brings the approval back.
+        approve->trigger();
+        QCOMPARE(w->currentEditor()->document().state, AnnotationState::Approved);
+        QVERIFY(approve->isChecked() && !done->isChecked());
+        approve->trigger();
+        QCOMPARE(w->currentEditor()->document().state, AnnotationState::InProgress);
+        QVERIFY(!approve->isChecked());
+        w->action(QStringLiteral("undo"))->trigger();
+        QCOMPARE(w->currentEditor()->document().state, AnnotationState::Approved);
+        QVERIFY(approve->isChecked());
+        w->action(QStringLiteral("undo"))->trigger();
+        QCOMPARE(w->currentEditor()->document().state, AnnotationState::Done);
+        QVERIFY(done->isChecked());
+        w->action(QStringLiteral("save"))->trigger();
+        QVERIFY(!w->currentEditor()->isModified());
+        const auto statusIn = [](const MainWindow &window) {
+            const QAbstractItemModel *model = window.browser()->model();
+            const QModelIndexList hits = model->match(model->index(0, 0), DatasetTreeModel::StreamNameRole, QStringLiteral("robot_001_left"), 1,
+                                                      Qt::MatchRecursive);
+            return hits.isEmpty() ? QStringLiteral("<no row>") : hits.front().siblingAtColumn(DatasetTreeModel::StatusColumn).data().toString();
+        };
+        QCOMPARE(statusIn(*w), QStringLiteral("done"));
+        const QString folder = w->dataset().root;
+        w.reset();
+        MainWindow again{QString()};
+        QString error;
+        QVERIFY2(again.openDataset(folder, &error, true), qPrintable(error));
+        QCOMPARE(statusIn(again), QStringLiteral("done"));
+        QVERIFY(again.selectStream(QStringLiteral("robot_001_left")));
+        QCOMPARE(again.currentEditor()->document().state, AnnotationState::Done);
+        QCOMPARE(again.currentEditor()->document().stateAuthor, QStringLiteral("Ada"));
+        QVERIFY2(again.inspector()->summaryText().contains(QStringLiteral("Annotation: done by Ada")), qPrintable(again.inspector()->summaryText()));
+        // The menu's check mark is brought up to date when the menu opens.
+        QMenu *edit = nullptr;
+        for (QObject *o : again.action(QStringLiteral("markDone"))->associatedObjects())
+            if (auto *menu = qobject_cast<QMenu *>(o))
+                edit = menu;
+        QVERIFY(edit);
+        Q_EMIT edit->aboutToShow();
+        QVERIFY(again.action(QStringLiteral("markDone"))->isChecked());
+        // An edit after it: in progress again, and saved so the browser says draft.
+        again.seek(200);
+        again.action(QStringLiteral("split"))->trigger();
+        QCOMPARE(again.currentEditor()->document().state, AnnotationState::InProgress);
+        QVERIFY(!again.action(QStringLiteral("markDone"))->isChecked());
+        again.action(QStringLiteral("save"))->trigger();
+        QCOMPARE(statusIn(again), QStringLiteral("draft"));
     }
 
     void shortcutsAreInTheTooltips()

@@ -754,6 +754,7 @@ void MainWindow::updatePosition()
         }
         html += QStringLiteral("</p>");
     }
+    html += streamStateSummary(); // done / approved, mainwindow_status.cpp
     html += comparisonSummary();
     m_inspector->setSummary(html);
 }

@@ -179,6 +179,16 @@ public:
     QString comparisonFolder() const { return m_comparisonDir; }
     QString comparisonSummary() const; // the inspector's agreement paragraph for the current stream
 
+    // Stream status (done / approved), mainwindow_status.cpp
+    // The actions "markDone" and "approveStream" mark the current stream's annotation so (one
+    // undo step, saved with it), or back in progress when it is so already; the inspector's
+    // paragraph on its state, who set it and when (empty while nothing was set).
+    void toggleStreamState(AnnotationState state);
+    QString streamStateSummary() const;
+private:
+    void createStatusActions(QMenu *edit);
+    void updateStatusActions();
+
 protected:
     void closeEvent(QCloseEvent *event) override;
 

@@ -110,6 +110,7 @@ void MainWindow::createActions()
         m_inspector->table()->addAction(action(name));
     for (int d = 0; d <= 9; ++d)
         m_inspector->table()->addAction(action(QStringLiteral("digit%1").arg(d)));
+    createStatusActions(edit); // Mark Stream Done, Approve Stream (mainwindow_status.cpp)
 
     QMenu *play = menuBar()->addMenu(tr("&Playback"));
     addPlayerAction(play, QStringLiteral("play"), tr("Play"), {QKeySequence(Qt::Key_Space)}, [this] { togglePlay(); });
