@@ -28,6 +28,7 @@ add_library(xtas_core STATIC
   review/streamoverlay.h review/streamoverlay.cpp
   annotation/annotationworkspace.h annotation/annotationworkspace.cpp
   review/reviewqueue.h review/reviewqueue.cpp
+  session/workbenchsession.h session/workbenchsession.cpp
   jobs/job.h jobs/job.cpp
   jobs/threadjob.h jobs/threadjob.cpp
   jobs/processjob.h jobs/processjob.cpp

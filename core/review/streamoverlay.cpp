@@ -1,17 +1,20 @@
 #include "review/streamoverlay.h"
 
+#include "common/atomicfile.h"
 #include "common/textio.h"
 #include "data/finitecheck.h"
 #include "data/labelfile.h"
 #include "uncertainty/temperaturescaling.h"
 
 #include <QDir>
+#include <QFile>
 #include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 
 #include <algorithm>
+#include <cmath>
 
 namespace xtas {
 
@@ -146,6 +149,55 @@ Expected<std::optional<StreamOverlay>> loadStreamOverlay(const QString &predDir,
     }
     out.flags = flagSegments(out.prediction, out.confidence, flagOptions);
     return std::optional<StreamOverlay>(std::move(out));
+}
+
+Expected<void> saveStreamOverlay(const QString &dir, const StreamOverlay &overlay, const Vocabulary &vocabulary, const QString &bundle)
+{
+    if (!QDir().mkpath(dir))
+        return makeError(QStringLiteral("%1: cannot create the folder").arg(dir));
+    const QDir out(dir);
+    const auto file = [&](const char *suffix) { return out.filePath(overlay.stream + QLatin1String(suffix)); };
+    const int n = overlay.frameCount();
+    const auto row = [n](const std::vector<float> &v) {
+        FloatMatrix m(1, n);
+        std::copy(v.begin(), v.end(), m.mutableData());
+        return m;
+    };
+    // The probabilities' logarithm is a logit of temperature 1 (0 clamped: the file must be finite).
+    if (!overlay.probabilities.empty()) {
+        FloatMatrix logits(overlay.classes, n);
+        for (int c = 0; c < overlay.classes; ++c)
+            for (int t = 0; t < n; ++t)
+                logits.set(c, t, std::log(std::max(overlay.probability(c, t), 1e-30f)));
+        if (auto ok = writeNpy(file(".logits.npy"), logits); !ok)
+            return ok;
+    } else {
+        QFile::remove(file(".logits.npy"));
+    }
+    if (overlay.confidence.size() == std::size_t(n)) {
+        if (auto ok = writeNpy(file(".confidence.npy"), row(overlay.confidence)); !ok)
+            return ok;
+    } else {
+        QFile::remove(file(".confidence.npy"));
+    }
+    if (overlay.setSize.size() == std::size_t(n)) {
+        if (auto ok = writeNpy(file(".setsize.npy"), row(overlay.setSize)); !ok)
+            return ok;
+    } else {
+        QFile::remove(file(".setsize.npy"));
+    }
+    if (overlay.sets) {
+        if (auto ok = writeNpy(file(".sets.npy"), *overlay.sets); !ok)
+            return ok;
+    } else {
+        QFile::remove(file(".sets.npy"));
+    }
+    const QJsonObject info{{QStringLiteral("temperature"), 1.0}, {QStringLiteral("bundle"), QDir::cleanPath(bundle)},
+                           {QStringLiteral("written_by"), QStringLiteral("xtas-workbench")}};
+    if (auto ok = writeFileAtomically(out.filePath(QStringLiteral("predictions.json")), QJsonDocument(info).toJson()); !ok)
+        return ok;
+    // The labels last: loadStreamOverlay starts from them, so a stream is complete once they exist.
+    return writeLabelFile(file(".txt"), overlay.prediction, vocabulary);
 }
 
 Expected<QHash<QString, std::vector<VlmSuggestionView>>> loadVlmSuggestions(const QString &path, const Vocabulary &vocabulary)
