@@ -10,12 +10,15 @@
 #include "testutil.h"
 
 #include <QDeadlineTimer>
+#include <QPointer>
 #include <QSemaphore>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QThread>
 #include <QtTest>
+
+#include <future>
 
 #include <signal.h>
 
@@ -99,6 +102,54 @@ private Q_SLOTS:
         QCOMPARE(job.state(), Job::State::Failed);
         QCOMPARE(job.error(), QStringLiteral("x.npy: truncated at byte 12"));
         QVERIFY(job.log().contains(job.error()));
+    }
+
+    // Destroying a job whose work is still running returns at once: the work is asked to stop
+    // (the cancel flag), keeps running until it returns, and its reports to the gone job are
+    // dropped; its thread then ends and deletes itself. The work is held on a semaphore the test
+    // lets go only after the destructor has returned, so a destructor that waited for it could
+    // never return.
+    void destroyingARunningThreadJobNeverWaits()
+    {
+        struct Shared {
+            QSemaphore entered, release;
+            std::atomic<QThread *> thread{nullptr};
+            std::atomic<bool> returned{false}, sawCancel{false};
+            std::promise<void> reported;
+        };
+        const auto shared = std::make_shared<Shared>(); // the work outlives the job
+        std::future<void> reported = shared->reported.get_future();
+        auto *job = new ThreadJob(QStringLiteral("held"), [shared](const JobContext &context) {
+            shared->thread = QThread::currentThread();
+            shared->entered.release();
+            shared->release.acquire();
+            shared->sawCancel = context.cancelled();
+            context.progress(0.5, QStringLiteral("after the job is gone"));
+            context.log(QStringLiteral("a line for no one"));
+            shared->reported.set_value();
+            shared->returned = true;
+            return QString();
+        });
+        QSignalSpy finished(job, &Job::finished);
+        job->start();
+        shared->entered.acquire(); // the work runs and is held
+        const QPointer<QThread> thread(shared->thread.load());
+        QVERIFY(thread);
+        delete job; // returns although the work is held
+        QVERIFY(!shared->returned);
+        QVERIFY(thread && thread->isRunning());
+        shared->release.release();
+        reported.wait(); // its reports are posted to the application object now
+        QVERIFY(thread);
+        QVERIFY(thread->wait()); // the thread ends (its object is deleted on this thread's event loop)
+        QVERIFY(shared->returned);
+        QVERIFY(shared->sawCancel); // the destructor asked it to stop
+        // Deliver what the ended work left: its reports (dropped: the job is gone), the thread's
+        // deleteLater and the deferred delete.
+        QCoreApplication::sendPostedEvents();
+        QCoreApplication::sendPostedEvents(nullptr, QEvent::DeferredDelete);
+        QVERIFY(thread.isNull()); // the thread object deleted itself
+        QCOMPARE(finished.count(), 0); // the job was gone before the work ended
     }
 
     // The progress protocol (jobs/trainprogress.h): what one end writes the other reads back.

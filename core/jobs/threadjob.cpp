@@ -18,24 +18,34 @@ void ThreadJob::setProgressHookForTests(std::function<void()> hook)
     progressHook() = std::move(hook);
 }
 
-// Delivered through the application object, which outlives every job, to the GUI thread, where
-// the QPointer (made on the GUI thread while the job was alive) says whether the job still exists.
+namespace {
+// Runs `apply` on the application's thread, where jobs live, if the job still exists then. Delivered through the application
+// object, which outlives every job, so a report of work that outlived its job (see ~ThreadJob)
+// finds the QPointer null there and is dropped; the QPointer is made, read and cleared on that
+// thread only, the work merely copies the shared_ptr that holds it.
+template <typename Apply>
+void postToJob(const std::shared_ptr<const QPointer<ThreadJob>> &job, Apply apply)
+{
+    QCoreApplication *app = QCoreApplication::instance();
+    if (!app || !job)
+        return; // the application is gone (work that outlived it at exit): no one to tell
+    QMetaObject::invokeMethod(app, [job, apply = std::move(apply)] {
+        if (ThreadJob *j = job->data())
+            apply(j);
+    }, Qt::QueuedConnection);
+}
+} // namespace
+
 void JobContext::progress(double fraction, const QString &status) const
 {
     if (m_progressHook)
         m_progressHook();
-    QMetaObject::invokeMethod(QCoreApplication::instance(), [job = m_job, fraction, status] {
-        if (job)
-            job->setProgress(fraction, status);
-    }, Qt::QueuedConnection);
+    postToJob(m_job, [fraction, status](ThreadJob *job) { job->setProgress(fraction, status); });
 }
 
 void JobContext::log(const QString &line) const
 {
-    QMetaObject::invokeMethod(QCoreApplication::instance(), [job = m_job, line] {
-        if (job)
-            job->appendLog(line);
-    }, Qt::QueuedConnection);
+    postToJob(m_job, [line](ThreadJob *job) { job->appendLog(line); });
 }
 
 ThreadJob::ThreadJob(QString title, Work work, QObject *parent)
@@ -45,18 +55,11 @@ ThreadJob::ThreadJob(QString title, Work work, QObject *parent)
 
 ThreadJob::~ThreadJob()
 {
-    if (!m_thread)
-        return;
-    // Ask the work to stop and give it a moment. Work that cannot stop soon (a network request
-    // without a cancel point) is left to finish on its own: it holds only copies and shared
-    // state, and its thread object deletes itself when it ends.
+    // Asks the work to stop and lets go at once: work that cannot stop soon (a forward pass, a
+    // network request without a cancel point) finishes on its own. It holds only copies and shared
+    // state, what it reports afterwards is dropped (postToJob), the finished handler below goes
+    // with this object, and its thread deletes itself when it ends (run()).
     m_cancel->store(true);
-    if (m_thread->wait(3000)) {
-        delete m_thread;
-        return;
-    }
-    m_thread->disconnect(this);
-    connect(m_thread, &QThread::finished, m_thread, &QObject::deleteLater);
 }
 
 void ThreadJob::cancel()
@@ -72,12 +75,15 @@ void ThreadJob::cancel()
 void ThreadJob::run()
 {
     JobContext context;
-    context.m_job = this;
+    context.m_job = std::make_shared<const QPointer<ThreadJob>>(this);
     context.m_cancel = m_cancel;
     context.m_progressHook = progressHook(); // read here, on the starting thread, never by the work
     auto result = std::make_shared<QString>();
-    m_thread = QThread::create([work = m_work, context, result] { *result = work(context); });
-    connect(m_thread, &QThread::finished, this, [this, result] {
+    QThread *thread = QThread::create([work = m_work, context = std::move(context), result] { *result = work(context); });
+    // The thread object belongs to nobody: it deletes itself once it has ended, whether the job
+    // is still there then or not, so the job never has to wait for it.
+    connect(thread, &QThread::finished, thread, &QObject::deleteLater);
+    connect(thread, &QThread::finished, this, [this, result] {
         if (m_cancel->load())
             finish(State::Cancelled);
         else if (!result->isEmpty())
@@ -85,7 +91,7 @@ void ThreadJob::run()
         else
             finish(State::Succeeded);
     });
-    m_thread->start(QThread::LowPriority);
+    thread->start(QThread::LowPriority);
 }
 
 } // namespace xtas

@@ -2,7 +2,9 @@
 // ThreadJob: a Job whose work is a function run on its own worker thread. The function gets a
 // JobContext to report progress and log lines (delivered queued to the job's thread) and to see
 // whether cancel() was asked; it returns an error message or an empty string. The GUI thread
-// never waits for it.
+// never waits for it, not even when the job is destroyed: the destructor asks the work to stop
+// and lets it finish on its own (it holds only copies and shared state, its reports to the gone
+// job are dropped, and its thread deletes itself when it ends).
 
 #include "jobs/job.h"
 
@@ -11,8 +13,6 @@
 #include <atomic>
 #include <functional>
 #include <memory>
-
-class QThread;
 
 namespace xtas {
 
@@ -27,7 +27,9 @@ public:
 
 private:
     friend class ThreadJob;
-    QPointer<ThreadJob> m_job;
+    // Made and read on the job's thread only (the work merely copies the shared_ptr around):
+    // null once the job is gone.
+    std::shared_ptr<const QPointer<ThreadJob>> m_job;
     std::shared_ptr<std::atomic<bool>> m_cancel;
     std::function<void()> m_progressHook;
 };
@@ -37,7 +39,7 @@ class ThreadJob : public Job {
 public:
     using Work = std::function<QString(const JobContext &context)>;
     ThreadJob(QString title, Work work, QObject *parent = nullptr);
-    ~ThreadJob() override;
+    ~ThreadJob() override; // sets the cancel flag; never waits for the work
     void cancel() override;
     // The cancel flag the work sees (for APIs that take a std::atomic<bool>*); shared, so it
     // stays valid for the work even after the job is gone.
@@ -57,7 +59,6 @@ private:
     friend class JobContext;
     Work m_work;
     std::shared_ptr<std::atomic<bool>> m_cancel;
-    QThread *m_thread = nullptr;
 };
 
 } // namespace xtas
