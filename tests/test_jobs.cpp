@@ -20,6 +20,7 @@
 
 #include <future>
 
+#include <errno.h>
 #include <signal.h>
 
 using namespace xtas;
@@ -150,6 +151,56 @@ private Q_SLOTS:
         QCoreApplication::sendPostedEvents(nullptr, QEvent::DeferredDelete);
         QVERIFY(thread.isNull()); // the thread object deleted itself
         QCOMPARE(finished.count(), 0); // the job was gone before the work ended
+    }
+
+    // Destroying a job whose child still runs returns without waiting for it: the child gets the
+    // SIGTERM a cancel sends (a training run saves its last epoch), and its QProcess, let go,
+    // reaps it and deletes itself. `sleep` ignores no signal.
+    void destroyingARunningProcessJobTerminatesItsChild()
+    {
+        auto *job = new ProcessJob(QStringLiteral("sleeper"), QStringLiteral("/bin/sh"), {QStringLiteral("-c"), QStringLiteral("exec sleep 30")});
+        job->start();
+        QProcess *child = job->findChild<QProcess *>();
+        QVERIFY(child && child->processId() > 0);
+        const pid_t pid = pid_t(child->processId());
+        const QPointer<QProcess> process(child);
+        QSignalSpy ended(child, &QProcess::finished);
+        delete job;
+        QVERIFY(process); // not destroyed with the job (~QProcess kills and waits)
+        QVERIFY(process->state() != QProcess::NotRunning);
+        QVERIFY(process->waitForFinished(-1)); // the test waits; the destructor did not
+        QCOMPARE(ended.count(), 1);
+        QCOMPARE(ended.at(0).at(1).value<QProcess::ExitStatus>(), QProcess::CrashExit);
+        QCOMPARE(ended.at(0).at(0).toInt(), int(SIGTERM)); // terminated, not killed
+        QCoreApplication::sendPostedEvents(nullptr, QEvent::DeferredDelete);
+        QVERIFY(process.isNull()); // deleted itself once it had reaped the child
+        QCOMPARE(::kill(pid, 0), -1); // gone, no zombie left
+        QCOMPARE(errno, ESRCH);
+    }
+
+    // A child that ignores SIGTERM is still running when the destructor has returned, so the
+    // destructor cannot have waited for it; the kill timer (here at once) ends it afterwards.
+    void destroyingAJobWhoseChildIgnoresSigtermNeverWaits()
+    {
+        auto *job = new ProcessJob(QStringLiteral("stubborn"), QStringLiteral("/bin/sh"),
+                                   {QStringLiteral("-c"), QStringLiteral("trap '' TERM; echo ready; exec sleep 30")});
+        job->setKillAfterMs(0);
+        job->start();
+        QProcess *child = job->findChild<QProcess *>();
+        QVERIFY(child && child->processId() > 0);
+        const pid_t pid = pid_t(child->processId());
+        // "ready": the trap is set (the first line logged is the command line).
+        QTRY_VERIFY_WITH_TIMEOUT(job->log().contains(QStringLiteral("ready")), 60000);
+        const QPointer<QProcess> process(child);
+        QSignalSpy ended(child, &QProcess::finished);
+        delete job;
+        QVERIFY(process && process->state() == QProcess::Running);
+        QCOMPARE(::kill(pid, 0), 0); // still there after the destructor returned
+        QTRY_VERIFY_WITH_TIMEOUT(process.isNull(), 60000); // killed by the timer, reaped, deleted
+        QCOMPARE(ended.count(), 1);
+        QCOMPARE(ended.at(0).at(0).toInt(), int(SIGKILL));
+        QCOMPARE(::kill(pid, 0), -1);
+        QCOMPARE(errno, ESRCH);
     }
 
     // The progress protocol (jobs/trainprogress.h): what one end writes the other reads back.

@@ -1,5 +1,6 @@
 #include "jobs/processjob.h"
 
+#include <QCoreApplication>
 #include <QFileInfo>
 #include <QTimer>
 
@@ -92,10 +93,40 @@ void ProcessJob::cancel()
         return;
     m_cancelRequested = true;
     setProgress(progress(), tr("cancelling"));
+    terminateChild();
+}
+
+void ProcessJob::terminateChild()
+{
     m_process->terminate(); // xtas saves and exits 130
     QTimer::singleShot(m_killAfterMs, m_process, [p = m_process] {
         if (p->state() != QProcess::NotRunning)
             p->kill();
+    });
+}
+
+ProcessJob::~ProcessJob()
+{
+    if (!m_process || m_process->state() == QProcess::NotRunning)
+        return; // deleted with this object; a QProcess that runs nothing never waits
+    // ~QProcess would kill the child and wait for it: the QProcess is let go instead, to end the
+    // way a cancel ends it (a cancelled one has its SIGTERM and kill timer already) and delete
+    // itself once the child has been reaped. Its output is read and dropped meanwhile, so the
+    // child never blocks on a full pipe. It stays with the application, whose end kills what is
+    // still running then.
+    m_process->disconnect(this);
+    if (!m_cancelRequested)
+        terminateChild();
+    QProcess *p = m_process;
+    m_process = nullptr;
+    QCoreApplication *app = QCoreApplication::instance();
+    p->setParent(app && app->thread() == p->thread() ? app : nullptr);
+    connect(p, &QProcess::readyReadStandardOutput, p, [p] { p->readAllStandardOutput(); });
+    connect(p, &QProcess::readyReadStandardError, p, [p] { p->readAllStandardError(); });
+    connect(p, &QProcess::finished, p, &QObject::deleteLater);
+    connect(p, &QProcess::errorOccurred, p, [p](QProcess::ProcessError e) {
+        if (e == QProcess::FailedToStart)
+            p->deleteLater();
     });
 }
 

@@ -3,6 +3,8 @@
 // stderr line by line into the log, and ends Succeeded on exit code 0, Cancelled after cancel()
 // (SIGTERM, which xtas answers by saving and exiting 130; killed if it has not ended after
 // `killAfterMs`), and Failed otherwise, with the program's last error line as the error.
+// Destroying a running job never waits for the child: it is terminated the same way (SIGTERM, so
+// a training run saves its last epoch; killed after `killAfterMs`) and reaped in the background.
 // TrainJob parses `xtas train`'s per-epoch lines into a history for the curves.
 
 #include "jobs/job.h"
@@ -19,6 +21,7 @@ class ProcessJob : public Job {
     Q_OBJECT
 public:
     ProcessJob(QString title, QString program, QStringList arguments, QObject *parent = nullptr);
+    ~ProcessJob() override;
     void cancel() override;
     QString commandLine() const;
     int exitCode() const { return m_exitCode; }
@@ -33,6 +36,7 @@ protected:
 private:
     void readLines(QProcess::ProcessChannel channel);
     void flushPartialLines();
+    void terminateChild(); // SIGTERM now, SIGKILL after m_killAfterMs
 
     QString m_program;
     QStringList m_arguments;
