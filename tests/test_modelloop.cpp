@@ -24,6 +24,7 @@
 #include <QLineEdit>
 #include <QListWidget>
 #include <QPlainTextEdit>
+#include <QScopeGuard>
 #include <QSemaphore>
 #include <QSpinBox>
 #include <QTabWidget>
@@ -33,9 +34,24 @@
 #include <QtTest>
 
 #include <atomic>
+#include <signal.h>
 #include <memory>
 
 using namespace xtas;
+
+namespace {
+// A fake `xtas train` for the closing tests: says "started" once its SIGTERM handling (`trap`) is
+// set, then runs until the test creates `go` beside it.
+QString fakeTrainer(const QTemporaryDir &dir, const QString &trap)
+{
+    const QString fake = dir.filePath(QStringLiteral("fake-xtas.sh"));
+    test::writeFile(fake, QStringLiteral("#!/bin/sh\ntrap %1 TERM\necho started\nwhile [ ! -f '%2' ]; do sleep 0.02; done\n")
+                              .arg(trap, dir.filePath(QStringLiteral("go")))
+                              .toUtf8());
+    QFile::setPermissions(fake, QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner);
+    return fake;
+}
+} // namespace
 
 class TestModelLoop : public QObject {
     Q_OBJECT
@@ -358,13 +374,79 @@ private Q_SLOTS:
                                      QStringLiteral("--threads"), QStringLiteral("1"), QStringLiteral("--out"), m_dir.filePath(QStringLiteral("long"))},
                                     m_dir.filePath(QStringLiteral("long")));
         QTRY_VERIFY_WITH_TIMEOUT(!qobject_cast<TrainJob *>(job)->history().empty(), 60000);
+        MainWindow::setCloseGraceMsForTests(24 * 3600 * 1000); // only the run's end closes the window
+        const auto restoreGrace = qScopeGuard([] { MainWindow::setCloseGraceMsForTests(15000); });
         m_answer = QMessageBox::No;
         QVERIFY(!w->close());
         QVERIFY(m_asked.contains(job->title()));
         QCOMPARE(job->state(), Job::State::Running);
         m_answer = QMessageBox::Yes;
-        QVERIFY(w->close());
+        QVERIFY(!w->close()); // cancelled: the window closes itself once the run has saved and exited
+        QVERIFY(w->isVisible());
+        QTRY_VERIFY_WITH_TIMEOUT(!w->isVisible(), 60000);
         QCOMPARE(job->state(), Job::State::Cancelled);
+    }
+
+    // Closing with a running job cancels it and waits for it without a nested event loop: close()
+    // returns at once, the window stays (and asks nothing more when closed again meanwhile), and
+    // closes itself when the job has ended.
+    void closingWaitsForCancelledJobsWithoutBlocking()
+    {
+        QTemporaryDir dir;
+        const QByteArray cli = qgetenv("XTAS_CLI"); // the real one (initTestCase), for the other tests
+        qputenv("XTAS_CLI", fakeTrainer(dir, QStringLiteral("'echo saved; exit 130'")).toUtf8());
+        MainWindow::setCloseGraceMsForTests(24 * 3600 * 1000); // only the job's end closes the window
+        const auto restore = qScopeGuard([cli] {
+            qputenv("XTAS_CLI", cli);
+            MainWindow::setCloseGraceMsForTests(15000);
+        });
+        auto w = openWindow();
+        Job *job = w->startTraining({QStringLiteral("train")}, dir.filePath(QStringLiteral("out")));
+        QTRY_VERIFY_WITH_TIMEOUT(job->log().contains(QStringLiteral("started")), 60000);
+        m_answer = QMessageBox::Yes;
+        m_asked.clear();
+        QVERIFY(!w->close());
+        QVERIFY(m_asked.contains(job->title()));
+        QVERIFY(w->isVisible());
+        QCOMPARE(job->state(), Job::State::Running); // SIGTERM sent; its end is not waited for here
+        m_asked.clear();
+        QVERIFY(!w->close()); // closing already: nothing asked, nothing changes
+        QVERIFY(m_asked.isEmpty());
+        QTRY_VERIFY_WITH_TIMEOUT(!w->isVisible(), 60000);
+        QCOMPARE(job->state(), Job::State::Cancelled);
+        QVERIFY(job->log().contains(QStringLiteral("saved")));
+        QVERIFY(m_asked.isEmpty());
+    }
+
+    // A job that does not end when cancelled (its child ignores SIGTERM) holds the window only
+    // for the grace (here none): then it closes, and destroying it does not wait for the child.
+    void closingGivesUpOnJobsAfterTheGrace()
+    {
+        QTemporaryDir dir;
+        const QByteArray cli = qgetenv("XTAS_CLI"); // the real one (initTestCase), for the other tests
+        qputenv("XTAS_CLI", fakeTrainer(dir, QStringLiteral("''")).toUtf8());
+        MainWindow::setCloseGraceMsForTests(0);
+        const auto restore = qScopeGuard([cli] {
+            qputenv("XTAS_CLI", cli);
+            MainWindow::setCloseGraceMsForTests(15000);
+        });
+        auto w = openWindow();
+        auto *job = qobject_cast<ProcessJob *>(w->startTraining({QStringLiteral("train")}, dir.filePath(QStringLiteral("out"))));
+        QVERIFY(job);
+        job->setKillAfterMs(24 * 3600 * 1000); // no SIGKILL while the test runs: the child ends when told
+        QTRY_VERIFY_WITH_TIMEOUT(job->log().contains(QStringLiteral("started")), 60000);
+        const QProcess *child = job->findChild<QProcess *>();
+        QVERIFY(child && child->processId() > 0);
+        const pid_t pid = pid_t(child->processId());
+        m_answer = QMessageBox::Yes;
+        QVERIFY(!w->close());
+        QVERIFY(w->isVisible());
+        QTRY_VERIFY_WITH_TIMEOUT(!w->isVisible(), 60000); // the grace has passed
+        QCOMPARE(job->state(), Job::State::Running);      // still: it ignores SIGTERM
+        w.reset();                                        // returns; the child still runs
+        QCOMPARE(::kill(pid, 0), 0);
+        test::writeFile(dir.filePath(QStringLiteral("go")), "");
+        QTRY_VERIFY_WITH_TIMEOUT(::kill(pid, 0) != 0, 60000); // ended and reaped in the background
     }
 
     // Streams without features get them from a background `xtas extract`, then run inference.

@@ -772,10 +772,18 @@ void MainWindow::refreshStatus(const QString &stream)
 
 void MainWindow::closeEvent(QCloseEvent *event)
 {
+    // Closing already (asked and answered): the window stays until its cancelled jobs have ended
+    // or had their time; then cancelJobsAndWait closes it again, and it closes without asking.
+    if (m_jobsWait == JobsWait::Waiting) {
+        event->ignore();
+        return;
+    }
+    const bool answered = m_jobsWait == JobsWait::Over;
+    m_jobsWait = JobsWait::None; // shown again, the window asks again when it closes
     // Both questions first; jobs are cancelled only once the window really closes.
     // While either question is open, what a finishing job wants to ask waits for the answers.
     m_askingToQuit = true;
-    const bool quit = askAboutRunningJobs() && askToKeepChanges(tr("Quit"));
+    const bool quit = answered || (askAboutRunningJobs() && askToKeepChanges(tr("Quit")));
     m_askingToQuit = false;
     if (!quit) {
         event->ignore();
@@ -784,7 +792,13 @@ void MainWindow::closeEvent(QCloseEvent *event)
     }
     m_deferredQuestions.clear(); // quitting: nothing more to ask, nothing more to start
     m_closing = true;
-    cancelJobsAndWait();
+    if (!answered) {
+        cancelJobsAndWait();
+        if (m_jobsWait == JobsWait::Waiting) {
+            event->ignore(); // not yet: see above
+            return;
+        }
+    }
     if (m_recordSession) {
         m_settings.lastStream = m_stream;
         m_settings.lastFrame = m_playhead;

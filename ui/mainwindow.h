@@ -108,6 +108,8 @@ public:
     QString reviewPath() const;
     // The xtas program the jobs run: $XTAS_CLI, else next to this program, else on PATH.
     static QString xtasProgram();
+    // For tests: how long closing waits for cancelled jobs to end before it closes anyway (15 s).
+    static void setCloseGraceMsForTests(int ms);
     const WorkbenchSettings &settings() const { return m_settings; }
     void applySettings(const WorkbenchSettings &settings);
 
@@ -296,6 +298,9 @@ private:
     Choice m_choose;
     bool m_askingToQuit = false;                          // a question of closing the window is open
     bool m_closing = false;                               // the window closes: no new job, no question
+    // Closing with running jobs: they are cancelled, and the window stays until they have ended or
+    // had their time, without a nested event loop; then it closes itself (cancelJobsAndWait).
+    enum class JobsWait { None, Waiting, Over } m_jobsWait = JobsWait::None;
     std::vector<std::function<void()>> m_deferredQuestions; // questions that came up meanwhile
     WorkbenchSettings m_settings;
     QString m_bundle;

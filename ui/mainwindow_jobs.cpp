@@ -350,14 +350,47 @@ void MainWindow::askDeferredQuestions()
         question();
 }
 
+namespace {
+int closeGraceMs = 15000; // how long closing waits for cancelled jobs (setCloseGraceMsForTests)
+} // namespace
+
+void MainWindow::setCloseGraceMsForTests(int ms)
+{
+    closeGraceMs = ms;
+}
+
 void MainWindow::cancelJobsAndWait()
 {
-    m_jobs->cancelAll();
-    // Let children save and exit (xtas answers SIGTERM by saving), at most a few seconds.
-    QElapsedTimer waited;
-    waited.start();
-    while (!m_jobs->unfinished().isEmpty() && waited.elapsed() < 15000)
-        QApplication::processEvents(QEventLoop::AllEvents, 50);
+    jobs()->cancelAll();
+    if (jobs()->unfinished().isEmpty())
+        return;
+    // Children get their time to save and exit (xtas answers SIGTERM by saving its last epoch),
+    // but no nested event loop waits for them: the window stays as it is and closes itself once
+    // no job is left unfinished, or when the grace has passed (what still runs then is let go:
+    // the jobs' destructors never wait). Meanwhile a job queued now is cancelled at once.
+    m_status->setText(tr("Closing once the cancelled jobs have ended..."));
+    m_jobsWait = JobsWait::Waiting;
+    auto *grace = new QTimer(this);
+    grace->setSingleShot(true);
+    const auto closeNow = [this, grace] {
+        if (m_jobsWait != JobsWait::Waiting)
+            return;
+        m_jobsWait = JobsWait::Over;
+        grace->stop();
+        grace->deleteLater(); // and its connections with it
+        // Not from inside a job's finish; and only if nothing closed the window meanwhile.
+        QMetaObject::invokeMethod(this, [this] {
+            if (m_jobsWait == JobsWait::Over)
+                close();
+        }, Qt::QueuedConnection);
+    };
+    connect(grace, &QTimer::timeout, this, closeNow);
+    connect(jobs(), &JobQueue::jobFinished, grace, [this, closeNow] {
+        if (jobs()->unfinished().isEmpty())
+            closeNow();
+    });
+    connect(jobs(), &JobQueue::jobAdded, grace, [](Job *job) { job->cancel(); });
+    grace->start(closeGraceMs);
 }
 
 } // namespace xtas
