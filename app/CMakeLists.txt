@@ -37,7 +37,7 @@ install(DIRECTORY ${CMAKE_SOURCE_DIR}/samples/toycar DESTINATION share/xtas/samp
 # The workbench's translations: translations/*.ts compiled to .qm and embedded under :/i18n.
 # `cmake --build build/release --target update_translations` refreshes the .ts from the sources.
 file(GLOB XTAS_TR_SOURCES ${CMAKE_SOURCE_DIR}/ui/*.cpp ${CMAKE_SOURCE_DIR}/ui/*.h
-     ${CMAKE_SOURCE_DIR}/core/annotation/*.cpp ${CMAKE_SOURCE_DIR}/core/jobs/*.cpp ${CMAKE_SOURCE_DIR}/app/workbench/*.cpp)
+     ${CMAKE_SOURCE_DIR}/core/annotation/*.cpp ${CMAKE_SOURCE_DIR}/core/jobs/*.cpp ${CMAKE_SOURCE_DIR}/core/session/*.cpp ${CMAKE_SOURCE_DIR}/app/workbench/*.cpp)
 set(XTAS_TS_FILES ${CMAKE_SOURCE_DIR}/translations/xtas_de.ts ${CMAKE_SOURCE_DIR}/translations/xtas_zh_CN.ts)
 qt_add_lupdate(xtas-workbench TS_FILES ${XTAS_TS_FILES} SOURCES ${XTAS_TR_SOURCES}
                INCLUDE_DIRECTORIES ${CMAKE_SOURCE_DIR}/core ${CMAKE_SOURCE_DIR}/ui OPTIONS -no-obsolete -locations none)

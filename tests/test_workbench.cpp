@@ -194,7 +194,11 @@ private Q_SLOTS:
         QCOMPARE(segmentsOf(*w)[std::size_t(row + 1)].label, 3);
         QTest::keyClick(t, Qt::Key_1); // could become 10-19: waits
         QCOMPARE(segmentsOf(*w)[std::size_t(row + 1)].label, 3);
-        QTRY_COMPARE_WITH_TIMEOUT(segmentsOf(*w)[std::size_t(row + 1)].label, 1, 3000);
+        QVERIFY(w->pendingDigitsTimer()->isActive()); // then it applies by itself (the test does not wait for it)
+        QCOMPARE(w->pendingDigitsTimer()->interval(), 700);
+        w->applyPendingDigits();
+        QVERIFY(!w->pendingDigitsTimer()->isActive());
+        QCOMPARE(segmentsOf(*w)[std::size_t(row + 1)].label, 1);
         QTest::keyClick(t, Qt::Key_M, Qt::ShiftModifier); // merge with the previous: keeps label 1
         QCOMPARE(segmentsOf(*w)[std::size_t(row)].label, 1);
         QCOMPARE(int(segmentsOf(*w).size()), int(original.size()));

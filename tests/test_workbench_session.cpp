@@ -8,6 +8,7 @@
 #include "jobs/threadjob.h"
 #include "jobspanel.h"
 #include "mainwindow.h"
+#include "reviewpanel.h"
 #include "settingsdialog.h"
 #include "testutil.h"
 #include "timelinewidget.h"
@@ -123,6 +124,7 @@ private Q_SLOTS:
     void recentDatasetsAndWhereTheSessionStopped()
     {
         const QString a = freshSample(QStringLiteral("first")), b = freshSample(QStringLiteral("second"));
+        double fpp = 0, first = 0;
         {
             MainWindow w{QString()};
             QString error;
@@ -132,6 +134,10 @@ private Q_SLOTS:
             QCOMPARE(recentEntries(w), QStringList({QDir::toNativeSeparators(a), QDir::toNativeSeparators(b)}));
             QVERIFY(w.selectStream(QStringLiteral("robot_002_right")));
             w.seek(123);
+            w.timeline()->zoomBy(0.25, 123); // zoomed in around the playhead
+            fpp = w.timeline()->framesPerPixel();
+            first = w.timeline()->firstFrame();
+            QVERIFY(first > 0);
             QVERIFY(w.close());
         }
         {
@@ -140,6 +146,8 @@ private Q_SLOTS:
             QCOMPARE(QFileInfo(w.dataset().root).absoluteFilePath(), QFileInfo(a).absoluteFilePath());
             QCOMPARE(w.currentStream(), QStringLiteral("robot_002_right"));
             QCOMPARE(w.playhead(), 123);
+            QCOMPARE(w.timeline()->framesPerPixel(), fpp); // the zoom too
+            QCOMPARE(w.timeline()->firstFrame(), first);
             QVERIFY2(statusOf(w).contains(QStringLiteral("where you left it")), qPrintable(statusOf(w)));
         }
         // A folder that is gone: shown disabled in the menu, and no session to pick up.
@@ -430,6 +438,56 @@ private Q_SLOTS:
     }
 
     // A screenshot run reads and writes no session: the user's recent list stays as it was.
+    // What the model said stays with the dataset: the next session shows it without running it.
+    void inferenceResultsComeBackAfterARestart()
+    {
+        const QString ds = freshSample(QStringLiteral("kept"));
+        const QString stream = QStringLiteral("robot_001_left");
+        const auto hasPrediction = [](const MainWindow &w) {
+            const auto &tracks = w.timeline()->tracks();
+            return std::any_of(tracks.begin(), tracks.end(), [](const TimelineTrack &t) { return t.name.startsWith(QStringLiteral("Prediction")); });
+        };
+        FrameLabels predicted;
+        {
+            MainWindow w{QString()};
+            QString error;
+            QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
+            QVERIFY(w.selectStream(stream));
+            QVERIFY(!hasPrediction(w));
+            QVERIFY2(w.runInferenceNow({stream}, &error), qPrintable(error));
+            QVERIFY(hasPrediction(w));
+            predicted = w.session()->overlay(stream)->prediction;
+            QVERIFY(w.close());
+        }
+        MainWindow w{QString()};
+        QString error;
+        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
+        QVERIFY(w.selectStream(stream));
+        QVERIFY(hasPrediction(w));
+        QCOMPARE(w.session()->overlay(stream)->prediction, predicted);
+        QVERIFY(!w.session()->overlay(QStringLiteral("robot_001_right"))); // only what was inferred
+        QVERIFY(!w.reviewQueue().items().empty());
+    }
+
+    // Undo of a review decision selects the item it took back, so the reviewer sees what changed.
+    void reviewSelectionFollowsUndo()
+    {
+        auto w = windowOn(QStringLiteral("review-undo"), QStringLiteral("robot_001_left"));
+        QVERIFY(w);
+        QString error;
+        QVERIFY2(w->runInferenceNow({QStringLiteral("robot_001_left")}, &error), qPrintable(error));
+        const ReviewQueue &queue = w->reviewQueue();
+        QVERIFY(queue.items().size() >= 2);
+        const QString key = queue.items()[0].key();
+        QVERIFY(w->rejectSuggestion(0));
+        QVERIFY(w->reviewPanel()->currentIndex() != queue.indexOf(key)); // on to the next pending one
+        w->action(QStringLiteral("undo"))->trigger();
+        QCOMPARE(queue.items()[std::size_t(queue.indexOf(key))].decision, ReviewDecision::Pending);
+        QCOMPARE(w->reviewPanel()->currentIndex(), queue.indexOf(key));
+        const StreamRef ref = w->dataset().find(QStringLiteral("robot_001_left"));
+        QCOMPARE(w->playhead(), queue.items()[std::size_t(queue.indexOf(key))].segment.start + w->dataset().stream(ref).frameOffset);
+    }
+
     void screenshotsRecordNoSession()
     {
         QTemporaryDir config;

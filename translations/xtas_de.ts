@@ -47,6 +47,18 @@
         <source>%1: there is no class %2 (the vocabulary has %3)</source>
         <translation>%1: Es gibt keine Klasse %2 (das Vokabular hat %3)</translation>
     </message>
+    <message>
+        <source>Mark %1 in progress</source>
+        <translation>%1 als in Bearbeitung markieren</translation>
+    </message>
+    <message>
+        <source>Mark %1 done</source>
+        <translation>%1 als fertig markieren</translation>
+    </message>
+    <message>
+        <source>Approve %1</source>
+        <translation>%1 freigeben</translation>
+    </message>
 </context>
 <context>
     <name>xtas::AnnotationWorkspace</name>
@@ -120,6 +132,14 @@
     <message>
         <source>%1, modified</source>
         <translation>%1, geändert</translation>
+    </message>
+    <message>
+        <source>done</source>
+        <translation>fertig</translation>
+    </message>
+    <message>
+        <source>approved</source>
+        <translation>freigegeben</translation>
     </message>
 </context>
 <context>
@@ -378,10 +398,6 @@
     <message>
         <source>Select a stream in the dataset browser.</source>
         <translation>Wählen Sie einen Stream im Datensatz-Browser.</translation>
-    </message>
-    <message>
-        <source>%1: no predictions for any stream of this dataset (expected &lt;stream&gt;.txt or &lt;stream&gt;.logits.npy)</source>
-        <translation>%1: keine Vorhersagen für einen Stream dieses Datensatzes (erwartet: &lt;stream&gt;.txt oder &lt;stream&gt;.logits.npy)</translation>
     </message>
     <message>
         <source>Predictions for %1 streams loaded from %2</source>
@@ -847,10 +863,6 @@ Jetzt speichern?</translation>
         <translation>Die Sprache ändert sich beim nächsten Start der Workbench.</translation>
     </message>
     <message>
-        <source>%1 is not a model bundle (no model.json)</source>
-        <translation>%1 ist kein Modellpaket (keine model.json)</translation>
-    </message>
-    <message>
         <source>Model: %1</source>
         <translation>Modell: %1</translation>
     </message>
@@ -912,36 +924,8 @@ Cancel them and quit? (A cancelled training run keeps its last epoch.)</source>
 Abbrechen und beenden? (Ein abgebrochenes Training behält seine letzte Epoche.)</translation>
     </message>
     <message>
-        <source>No VLM suggestion for this segment: Q asks the VLM, E relabels by hand.</source>
-        <translation>Kein VLM-Vorschlag für dieses Segment: Q fragt das VLM, E beschriftet manuell neu.</translation>
-    </message>
-    <message>
-        <source>Accept VLM suggestion %1 for frames %2-%3</source>
-        <translation>VLM-Vorschlag %1 für Frames %2-%3 übernehmen</translation>
-    </message>
-    <message>
-        <source>Reject the suggestion for frames %1-%2</source>
-        <translation>Vorschlag für Frames %1-%2 ablehnen</translation>
-    </message>
-    <message>
-        <source>Relabel frames %1-%2 as %3</source>
-        <translation>Frames %1-%2 als %3 neu beschriften</translation>
-    </message>
-    <message>
-        <source>%1: %2 of %3 kept, Edit of the prediction %4 -&gt; %5</source>
-        <translation>%1: %2 von %3 behalten, Edit der Vorhersage %4 -&gt; %5</translation>
-    </message>
-    <message>
-        <source>%1: %2 of %3 kept (no ground truth: Edit unknown)</source>
-        <translation>%1: %2 von %3 behalten (keine Ground Truth: Edit unbekannt)</translation>
-    </message>
-    <message>
         <source>No pending VLM suggestions in the queue.</source>
         <translation>Keine offenen VLM-Vorschläge in der Prüfliste.</translation>
-    </message>
-    <message>
-        <source>edit-safe needs ground truth; skipped: %1</source>
-        <translation>edit-safe benötigt Ground Truth; übersprungen: %1</translation>
     </message>
     <message>
         <source>Accept All</source>
@@ -969,20 +953,6 @@ In die Ground Truth übernehmen?</translation>
         <source>none</source>
         <translation>keine</translation>
     </message>
-    <message numerus="yes">
-        <source>Accept %n VLM suggestion(s) (%1)</source>
-        <translation>
-            <numerusform>%n VLM-Vorschlag übernehmen (%1)</numerusform>
-            <numerusform>%n VLM-Vorschläge übernehmen (%1)</numerusform>
-        </translation>
-    </message>
-    <message numerus="yes">
-        <source>%n suggestion(s) could not be written and stay pending: %1</source>
-        <translation>
-            <numerusform>%n Vorschlag konnte nicht geschrieben werden und bleibt offen: %1</numerusform>
-            <numerusform>%n Vorschläge konnten nicht geschrieben werden und bleiben offen: %1</numerusform>
-        </translation>
-    </message>
     <message>
         <source>Set the VLM endpoint first (Model &gt; Settings).</source>
         <translation>Legen Sie zuerst den VLM-Endpunkt fest (Modell &gt; Einstellungen).</translation>
@@ -1005,26 +975,6 @@ In die Ground Truth übernehmen?</translation>
     <message>
         <source>Live</source>
         <translation>Live</translation>
-    </message>
-    <message>
-        <source>skipped step</source>
-        <translation>übersprungener Schritt</translation>
-    </message>
-    <message>
-        <source>repeated</source>
-        <translation>wiederholt</translation>
-    </message>
-    <message>
-        <source>out of order</source>
-        <translation>falsche Reihenfolge</translation>
-    </message>
-    <message>
-        <source>unusual duration</source>
-        <translation>ungewöhnliche Dauer</translation>
-    </message>
-    <message>
-        <source>unexpected</source>
-        <translation>unerwartet</translation>
     </message>
     <message>
         <source>Mistakes</source>
@@ -1102,10 +1052,6 @@ In die Ground Truth übernehmen?</translation>
         <source>%1: its frames are not the stream&apos;s (&quot;frames&quot; must be &quot;stream&quot;)</source>
         <translation>%1: seine Frames sind nicht die des Streams (&quot;frames&quot; muss &quot;stream&quot; sein)</translation>
     </message>
-    <message>
-        <source>This mistake is confirmed already (Undo takes it back).</source>
-        <translation>Dieser Fehler ist bereits bestätigt (Rückgängig nimmt es zurück).</translation>
-    </message>
     <message numerus="yes">
         <source>Mistakes of %n stream(s) loaded from %1</source>
         <translation>
@@ -1152,14 +1098,6 @@ In die Ground Truth übernehmen?</translation>
     <message>
         <source>running %1 frame by frame</source>
         <translation>%1 wird Frame für Frame ausgeführt</translation>
-    </message>
-    <message>
-        <source>Confirm %1 at frames %2-%3</source>
-        <translation>%1 bei Frames %2-%3 bestätigen</translation>
-    </message>
-    <message>
-        <source>Dismiss %1 at frames %2-%3</source>
-        <translation>%1 bei Frames %2-%3 verwerfen</translation>
     </message>
     <message>
         <source>Mistake span</source>
@@ -1414,6 +1352,55 @@ Die Annotation von %2 anders beginnen? Die Label-Datei bleibt, wie sie ist; Spei
     <message>
         <source>Model: %1 (not calibrated)</source>
         <translation>Modell: %1 (nicht kalibriert)</translation>
+    </message>
+    <message>
+        <source>%1 still running or queued:
+%2
+
+They belong to this dataset. Cancel them? (A cancelled training run keeps its last epoch.)</source>
+        <translation>%1 laufen noch oder warten:
+%2
+
+Sie gehören zu diesem Datensatz. Abbrechen? (Ein abgebrochenes Training behält seine letzte Epoche.)</translation>
+    </message>
+    <message>
+        <source>Closing once the cancelled jobs have ended...</source>
+        <translation>Wird geschlossen, sobald die abgebrochenen Aufträge beendet sind...</translation>
+    </message>
+    <message numerus="yes">
+        <source>Accepted %n suggestion(s)</source>
+        <translation>
+            <numerusform>%n Vorschlag übernommen</numerusform>
+            <numerusform>%n Vorschläge übernommen</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>Mark Stream &amp;Done</source>
+        <translation>Stream als &amp;fertig markieren</translation>
+    </message>
+    <message>
+        <source>&amp;Approve Stream</source>
+        <translation>Stream &amp;freigeben</translation>
+    </message>
+    <message>
+        <source>No annotation open to mark: select a stream first</source>
+        <translation>Keine Annotation zum Markieren geöffnet: Wählen Sie zuerst einen Stream</translation>
+    </message>
+    <message>
+        <source>in progress</source>
+        <translation>in Bearbeitung</translation>
+    </message>
+    <message>
+        <source>done</source>
+        <translation>fertig</translation>
+    </message>
+    <message>
+        <source>approved</source>
+        <translation>freigegeben</translation>
+    </message>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;Annotation&lt;/b&gt;: %1</source>
+        <translation>&lt;p&gt;&lt;b&gt;Annotation&lt;/b&gt;: %1</translation>
     </message>
 </context>
 <context>
@@ -1955,6 +1942,112 @@ Die Annotation von %2 anders beginnen? Die Label-Datei bleibt, wie sie ist; Spei
     <message>
         <source>no frame at this time (the %1 view covers demonstration frames %2-%3)</source>
         <translation>kein Frame zu dieser Zeit (Ansicht %1 umfasst Demonstrations-Frames %2-%3)</translation>
+    </message>
+</context>
+<context>
+    <name>xtas::WorkbenchSession</name>
+    <message>
+        <source>skipped step</source>
+        <translation>übersprungener Schritt</translation>
+    </message>
+    <message>
+        <source>repeated</source>
+        <translation>wiederholt</translation>
+    </message>
+    <message>
+        <source>out of order</source>
+        <translation>falsche Reihenfolge</translation>
+    </message>
+    <message>
+        <source>unusual duration</source>
+        <translation>ungewöhnliche Dauer</translation>
+    </message>
+    <message>
+        <source>unexpected</source>
+        <translation>unerwartet</translation>
+    </message>
+    <message>
+        <source>%1 is not a model bundle (no model.json)</source>
+        <translation>%1 ist kein Modellpaket (keine model.json)</translation>
+    </message>
+    <message>
+        <source>The prediction of %1 is shown but not kept: %2</source>
+        <translation>Die Vorhersage von %1 wird angezeigt, aber nicht aufbewahrt: %2</translation>
+    </message>
+    <message>
+        <source>%1: no predictions for any stream of this dataset (expected &lt;stream&gt;.txt or &lt;stream&gt;.logits.npy)</source>
+        <translation>%1: keine Vorhersagen für einen Stream dieses Datensatzes (erwartet: &lt;stream&gt;.txt oder &lt;stream&gt;.logits.npy)</translation>
+    </message>
+    <message>
+        <source>There is no review item %1 (the queue has %2)</source>
+        <translation>Es gibt kein Prüfelement %1 (die Warteschlange hat %2)</translation>
+    </message>
+    <message>
+        <source>No VLM suggestion for this segment: Q asks the VLM, E relabels by hand.</source>
+        <translation>Kein VLM-Vorschlag für dieses Segment: Q fragt das VLM, E beschriftet manuell neu.</translation>
+    </message>
+    <message>
+        <source>Accept VLM suggestion %1 for frames %2-%3</source>
+        <translation>VLM-Vorschlag %1 für Frames %2-%3 übernehmen</translation>
+    </message>
+    <message>
+        <source>Reject the suggestion for frames %1-%2</source>
+        <translation>Vorschlag für Frames %1-%2 ablehnen</translation>
+    </message>
+    <message>
+        <source>There is no class %1 (the vocabulary has %2)</source>
+        <translation>Es gibt keine Klasse %1 (das Vokabular hat %2)</translation>
+    </message>
+    <message>
+        <source>Relabel frames %1-%2 as %3</source>
+        <translation>Frames %1-%2 als %3 neu beschriften</translation>
+    </message>
+    <message>
+        <source>Review item %1 is not a mistake</source>
+        <translation>Prüfelement %1 ist kein Fehler</translation>
+    </message>
+    <message>
+        <source>This mistake is confirmed already (Undo takes it back).</source>
+        <translation>Dieser Fehler ist bereits bestätigt (Rückgängig nimmt es zurück).</translation>
+    </message>
+    <message>
+        <source>Confirm %1 at frames %2-%3</source>
+        <translation>%1 bei Frames %2-%3 bestätigen</translation>
+    </message>
+    <message>
+        <source>Dismiss %1 at frames %2-%3</source>
+        <translation>%1 bei Frames %2-%3 verwerfen</translation>
+    </message>
+    <message>
+        <source>%1: %2 of %3 kept, Edit of the prediction %4 -&gt; %5</source>
+        <translation>%1: %2 von %3 behalten, Edit der Vorhersage %4 -&gt; %5</translation>
+    </message>
+    <message>
+        <source>%1: %2 of %3 kept (no ground truth: Edit unknown)</source>
+        <translation>%1: %2 von %3 behalten (keine Ground Truth: Edit unbekannt)</translation>
+    </message>
+    <message>
+        <source>edit-safe needs ground truth; skipped: %1</source>
+        <translation>edit-safe benötigt Ground Truth; übersprungen: %1</translation>
+    </message>
+    <message>
+        <source>The review queue changed (%1 is gone): nothing was written; plan Accept All again</source>
+        <translation>Die Prüfwarteschlange hat sich geändert (%1 fehlt): Nichts wurde geschrieben; planen Sie „Alle übernehmen“ erneut</translation>
+    </message>
+    <message>
+        <source>Nothing was written: %1</source>
+        <translation>Nichts wurde geschrieben: %1</translation>
+    </message>
+    <message>
+        <source>Nothing was written: %1 frames %2-%3: %4</source>
+        <translation>Nichts wurde geschrieben: %1 Frames %2-%3: %4</translation>
+    </message>
+    <message numerus="yes">
+        <source>Accept %n VLM suggestion(s) (%1)</source>
+        <translation>
+            <numerusform>%n VLM-Vorschlag übernehmen (%1)</numerusform>
+            <numerusform>%n VLM-Vorschläge übernehmen (%1)</numerusform>
+        </translation>
     </message>
 </context>
 </TS>

@@ -47,6 +47,18 @@
         <source>%1: there is no class %2 (the vocabulary has %3)</source>
         <translation>%1：没有类别 %2（词汇表共有 %3 个）</translation>
     </message>
+    <message>
+        <source>Mark %1 in progress</source>
+        <translation>将 %1 标记为进行中</translation>
+    </message>
+    <message>
+        <source>Mark %1 done</source>
+        <translation>将 %1 标记为完成</translation>
+    </message>
+    <message>
+        <source>Approve %1</source>
+        <translation>批准 %1</translation>
+    </message>
 </context>
 <context>
     <name>xtas::AnnotationWorkspace</name>
@@ -120,6 +132,14 @@
     <message>
         <source>%1, modified</source>
         <translation>%1，已修改</translation>
+    </message>
+    <message>
+        <source>done</source>
+        <translation>完成</translation>
+    </message>
+    <message>
+        <source>approved</source>
+        <translation>已批准</translation>
     </message>
 </context>
 <context>
@@ -378,10 +398,6 @@
     <message>
         <source>Select a stream in the dataset browser.</source>
         <translation>请在数据集浏览器中选择一个流。</translation>
-    </message>
-    <message>
-        <source>%1: no predictions for any stream of this dataset (expected &lt;stream&gt;.txt or &lt;stream&gt;.logits.npy)</source>
-        <translation>%1：此数据集的所有流均无预测（应为 &lt;stream&gt;.txt 或 &lt;stream&gt;.logits.npy）</translation>
     </message>
     <message>
         <source>Predictions for %1 streams loaded from %2</source>
@@ -846,10 +862,6 @@ Save them?</source>
         <translation>语言将在下次启动工作台时更改。</translation>
     </message>
     <message>
-        <source>%1 is not a model bundle (no model.json)</source>
-        <translation>%1 不是模型包（缺少 model.json）</translation>
-    </message>
-    <message>
         <source>Model: %1</source>
         <translation>模型：%1</translation>
     </message>
@@ -910,36 +922,8 @@ Cancel them and quit? (A cancelled training run keeps its last epoch.)</source>
 取消这些任务并退出吗？（已取消的训练会保留最后一个轮次。）</translation>
     </message>
     <message>
-        <source>No VLM suggestion for this segment: Q asks the VLM, E relabels by hand.</source>
-        <translation>此片段没有 VLM 建议：按 Q 询问 VLM，按 E 手动重新标注。</translation>
-    </message>
-    <message>
-        <source>Accept VLM suggestion %1 for frames %2-%3</source>
-        <translation>接受帧 %2-%3 的 VLM 建议 %1</translation>
-    </message>
-    <message>
-        <source>Reject the suggestion for frames %1-%2</source>
-        <translation>拒绝帧 %1-%2 的建议</translation>
-    </message>
-    <message>
-        <source>Relabel frames %1-%2 as %3</source>
-        <translation>将帧 %1-%2 重新标注为 %3</translation>
-    </message>
-    <message>
-        <source>%1: %2 of %3 kept, Edit of the prediction %4 -&gt; %5</source>
-        <translation>%1：保留 %2/%3，预测的 Edit %4 -&gt; %5</translation>
-    </message>
-    <message>
-        <source>%1: %2 of %3 kept (no ground truth: Edit unknown)</source>
-        <translation>%1：保留 %2/%3（无真值：Edit 未知）</translation>
-    </message>
-    <message>
         <source>No pending VLM suggestions in the queue.</source>
         <translation>审核队列中没有待处理的 VLM 建议。</translation>
-    </message>
-    <message>
-        <source>edit-safe needs ground truth; skipped: %1</source>
-        <translation>edit-safe 需要真值；已跳过：%1</translation>
     </message>
     <message>
         <source>Accept All</source>
@@ -967,18 +951,6 @@ Write them into the ground truth?</source>
         <source>none</source>
         <translation>无</translation>
     </message>
-    <message numerus="yes">
-        <source>Accept %n VLM suggestion(s) (%1)</source>
-        <translation>
-            <numerusform>接受 %n 条 VLM 建议（%1）</numerusform>
-        </translation>
-    </message>
-    <message numerus="yes">
-        <source>%n suggestion(s) could not be written and stay pending: %1</source>
-        <translation>
-            <numerusform>%n 条建议无法写入，仍待处理：%1</numerusform>
-        </translation>
-    </message>
     <message>
         <source>Set the VLM endpoint first (Model &gt; Settings).</source>
         <translation>请先设置 VLM 端点（模型 &gt; 设置）。</translation>
@@ -1000,26 +972,6 @@ Write them into the ground truth?</source>
     <message>
         <source>Live</source>
         <translation>实时</translation>
-    </message>
-    <message>
-        <source>skipped step</source>
-        <translation>跳过的步骤</translation>
-    </message>
-    <message>
-        <source>repeated</source>
-        <translation>重复</translation>
-    </message>
-    <message>
-        <source>out of order</source>
-        <translation>顺序错误</translation>
-    </message>
-    <message>
-        <source>unusual duration</source>
-        <translation>异常时长</translation>
-    </message>
-    <message>
-        <source>unexpected</source>
-        <translation>意外动作</translation>
     </message>
     <message>
         <source>Mistakes</source>
@@ -1097,10 +1049,6 @@ Write them into the ground truth?</source>
         <source>%1: its frames are not the stream&apos;s (&quot;frames&quot; must be &quot;stream&quot;)</source>
         <translation>%1：其帧不是该流的帧（&quot;frames&quot; 必须为 &quot;stream&quot;）</translation>
     </message>
-    <message>
-        <source>This mistake is confirmed already (Undo takes it back).</source>
-        <translation>此错误已确认（撤销可取消确认）。</translation>
-    </message>
     <message numerus="yes">
         <source>Mistakes of %n stream(s) loaded from %1</source>
         <translation>
@@ -1146,14 +1094,6 @@ Write them into the ground truth?</source>
     <message>
         <source>running %1 frame by frame</source>
         <translation>逐帧运行 %1</translation>
-    </message>
-    <message>
-        <source>Confirm %1 at frames %2-%3</source>
-        <translation>确认第 %2-%3 帧的%1</translation>
-    </message>
-    <message>
-        <source>Dismiss %1 at frames %2-%3</source>
-        <translation>驳回第 %2-%3 帧的%1</translation>
     </message>
     <message>
         <source>Mistake span</source>
@@ -1406,6 +1346,54 @@ Start the annotation of %2 another way? The label file stays as it is; saving wr
     <message>
         <source>Model: %1 (not calibrated)</source>
         <translation>模型:%1(未校准)</translation>
+    </message>
+    <message>
+        <source>%1 still running or queued:
+%2
+
+They belong to this dataset. Cancel them? (A cancelled training run keeps its last epoch.)</source>
+        <translation>%1 个任务仍在运行或排队：
+%2
+
+它们属于此数据集。要取消吗？（取消的训练会保留最后一个轮次。）</translation>
+    </message>
+    <message>
+        <source>Closing once the cancelled jobs have ended...</source>
+        <translation>取消的任务结束后即关闭...</translation>
+    </message>
+    <message numerus="yes">
+        <source>Accepted %n suggestion(s)</source>
+        <translation>
+            <numerusform>已接受 %n 条建议</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>Mark Stream &amp;Done</source>
+        <translation>将流标记为完成(&amp;D)</translation>
+    </message>
+    <message>
+        <source>&amp;Approve Stream</source>
+        <translation>批准流(&amp;A)</translation>
+    </message>
+    <message>
+        <source>No annotation open to mark: select a stream first</source>
+        <translation>没有可标记的标注：请先选择一个流</translation>
+    </message>
+    <message>
+        <source>in progress</source>
+        <translation>进行中</translation>
+    </message>
+    <message>
+        <source>done</source>
+        <translation>完成</translation>
+    </message>
+    <message>
+        <source>approved</source>
+        <translation>已批准</translation>
+    </message>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;Annotation&lt;/b&gt;: %1</source>
+        <translation>&lt;p&gt;&lt;b&gt;标注&lt;/b&gt;：%1</translation>
     </message>
 </context>
 <context>
@@ -1946,6 +1934,111 @@ Start the annotation of %2 another way? The label file stays as it is; saving wr
     <message>
         <source>no frame at this time (the %1 view covers demonstration frames %2-%3)</source>
         <translation>此时无帧（%1 视角覆盖演示帧 %2-%3）</translation>
+    </message>
+</context>
+<context>
+    <name>xtas::WorkbenchSession</name>
+    <message>
+        <source>skipped step</source>
+        <translation>跳过的步骤</translation>
+    </message>
+    <message>
+        <source>repeated</source>
+        <translation>重复</translation>
+    </message>
+    <message>
+        <source>out of order</source>
+        <translation>顺序错误</translation>
+    </message>
+    <message>
+        <source>unusual duration</source>
+        <translation>异常时长</translation>
+    </message>
+    <message>
+        <source>unexpected</source>
+        <translation>意外动作</translation>
+    </message>
+    <message>
+        <source>%1 is not a model bundle (no model.json)</source>
+        <translation>%1 不是模型包（缺少 model.json）</translation>
+    </message>
+    <message>
+        <source>The prediction of %1 is shown but not kept: %2</source>
+        <translation>%1 的预测已显示但未保存：%2</translation>
+    </message>
+    <message>
+        <source>%1: no predictions for any stream of this dataset (expected &lt;stream&gt;.txt or &lt;stream&gt;.logits.npy)</source>
+        <translation>%1：此数据集的所有流均无预测（应为 &lt;stream&gt;.txt 或 &lt;stream&gt;.logits.npy）</translation>
+    </message>
+    <message>
+        <source>There is no review item %1 (the queue has %2)</source>
+        <translation>没有审核项 %1（队列中有 %2 项）</translation>
+    </message>
+    <message>
+        <source>No VLM suggestion for this segment: Q asks the VLM, E relabels by hand.</source>
+        <translation>此片段没有 VLM 建议：按 Q 询问 VLM，按 E 手动重新标注。</translation>
+    </message>
+    <message>
+        <source>Accept VLM suggestion %1 for frames %2-%3</source>
+        <translation>接受帧 %2-%3 的 VLM 建议 %1</translation>
+    </message>
+    <message>
+        <source>Reject the suggestion for frames %1-%2</source>
+        <translation>拒绝帧 %1-%2 的建议</translation>
+    </message>
+    <message>
+        <source>There is no class %1 (the vocabulary has %2)</source>
+        <translation>不存在类别 %1（词表共 %2 个类别）</translation>
+    </message>
+    <message>
+        <source>Relabel frames %1-%2 as %3</source>
+        <translation>将帧 %1-%2 重新标注为 %3</translation>
+    </message>
+    <message>
+        <source>Review item %1 is not a mistake</source>
+        <translation>审核项 %1 不是错误</translation>
+    </message>
+    <message>
+        <source>This mistake is confirmed already (Undo takes it back).</source>
+        <translation>此错误已确认（撤销可取消确认）。</translation>
+    </message>
+    <message>
+        <source>Confirm %1 at frames %2-%3</source>
+        <translation>确认第 %2-%3 帧的%1</translation>
+    </message>
+    <message>
+        <source>Dismiss %1 at frames %2-%3</source>
+        <translation>驳回第 %2-%3 帧的%1</translation>
+    </message>
+    <message>
+        <source>%1: %2 of %3 kept, Edit of the prediction %4 -&gt; %5</source>
+        <translation>%1：保留 %2/%3，预测的 Edit %4 -&gt; %5</translation>
+    </message>
+    <message>
+        <source>%1: %2 of %3 kept (no ground truth: Edit unknown)</source>
+        <translation>%1：保留 %2/%3（无真值：Edit 未知）</translation>
+    </message>
+    <message>
+        <source>edit-safe needs ground truth; skipped: %1</source>
+        <translation>edit-safe 需要真值；已跳过：%1</translation>
+    </message>
+    <message>
+        <source>The review queue changed (%1 is gone): nothing was written; plan Accept All again</source>
+        <translation>审核队列已更改（%1 已不存在）：未写入任何内容；请重新执行全部接受</translation>
+    </message>
+    <message>
+        <source>Nothing was written: %1</source>
+        <translation>未写入任何内容：%1</translation>
+    </message>
+    <message>
+        <source>Nothing was written: %1 frames %2-%3: %4</source>
+        <translation>未写入任何内容：%1 帧 %2-%3：%4</translation>
+    </message>
+    <message numerus="yes">
+        <source>Accept %n VLM suggestion(s) (%1)</source>
+        <translation>
+            <numerusform>接受 %n 条 VLM 建议（%1）</numerusform>
+        </translation>
     </message>
 </context>
 </TS>

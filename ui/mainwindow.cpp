@@ -50,8 +50,8 @@ void showShortcutInTooltip(QAction *a)
 } // namespace
 
 MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore recovery)
-    : QMainWindow(parent), m_sampleFolder(std::move(sampleFolder)), m_workspace(new AnnotationWorkspace(std::move(recovery), this)),
-      m_undoGroup(new QUndoGroup(this)), m_model(new DatasetTreeModel(this))
+    : QMainWindow(parent), m_sampleFolder(std::move(sampleFolder)), m_session(new WorkbenchSession(std::move(recovery), this)),
+      m_model(new DatasetTreeModel(this))
 {
     setWindowTitle(tr("XTAS Workbench"));
     setWindowIcon(QIcon(QStringLiteral(":/xtas/icons/xtas.png")));
@@ -126,6 +126,7 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     m_inspector = new InspectorPanel;
     m_reviewPanel = new ReviewPanel;
     auto *side = new QTabWidget;
+    m_sideTabs = side;
     side->setObjectName(QStringLiteral("sideTabs"));
     side->addTab(m_inspector, tr("Inspector"));
     side->addTab(m_reviewPanel, tr("Review"));
@@ -157,7 +158,6 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     m_digitTimer->setInterval(700);
     connect(m_digitTimer, &QTimer::timeout, this, &MainWindow::applyPendingDigits);
 
-    m_jobs = new JobQueue(this);
     createActions();
     createModelActions();
     createIntentActions();
@@ -215,7 +215,7 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
         showShortcutInTooltip(play);
     });
     m_reviewPanel->setGroundTruthLookup([this](const QString &stream, int frame) {
-        const AnnotationEditor *e = m_workspace->openEditor(stream);
+        const AnnotationEditor *e = m_session->workspace()->openEditor(stream);
         if (!e || frame < 0 || frame >= e->document().frameCount)
             return -2;
         const int row = segmentAt(e->document().plainSegments(), frame);
@@ -225,28 +225,45 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     connect(m_reviewPanel, &ReviewPanel::acceptRequested, this, &MainWindow::acceptSuggestion);
     connect(m_reviewPanel, &ReviewPanel::rejectRequested, this, &MainWindow::rejectSuggestion);
     connect(m_reviewPanel, &ReviewPanel::relabelRequested, this, [this](int index) {
-        if (index < 0 || index >= int(m_review.items().size()))
+        if (index < 0 || index >= int(m_session->review().items().size()))
             return; // a stale row of a queue rebuilt meanwhile
-        const ReviewItem item = m_review.items()[std::size_t(index)];
+        const ReviewItem item = m_session->review().items()[std::size_t(index)];
         if (item.kind == ReviewKind::Mistake)
             return editMistakeSpan(index);
-        LabelPalette palette(m_dataset.vocabulary, item.suggested >= 0 ? item.suggested : item.segment.label, this);
+        LabelPalette palette(m_session->dataset().vocabulary, item.suggested >= 0 ? item.suggested : item.segment.label, this);
         // The dialog runs an event loop: the queue may be rebuilt meanwhile, so find the item again.
-        if (palette.exec() == QDialog::Accepted && palette.chosenLabel() >= 0 && m_review.indexOf(item.key()) >= 0)
-            relabelReviewItem(m_review.indexOf(item.key()), palette.chosenLabel());
+        if (palette.exec() == QDialog::Accepted && palette.chosenLabel() >= 0 && m_session->review().indexOf(item.key()) >= 0)
+            relabelReviewItem(m_session->review().indexOf(item.key()), palette.chosenLabel());
     });
     connect(m_reviewPanel, &ReviewPanel::askVlmRequested, this, [this](int index) {
-        if (m_review.items()[std::size_t(index)].kind == ReviewKind::Segment)
-            askVlm(m_review.items()[std::size_t(index)].stream);
+        if (index >= 0 && index < int(m_session->review().items().size()) && m_session->review().items()[std::size_t(index)].kind == ReviewKind::Segment)
+            askVlm(m_session->review().items()[std::size_t(index)].stream);
     });
     connect(m_reviewPanel, &ReviewPanel::acceptAllRequested, this, &MainWindow::acceptAll);
     connect(m_reviewPanel, &ReviewPanel::scopeChanged, this, &MainWindow::rebuildReview);
-    connect(m_speed, &QComboBox::activated, this, [this](int index) { setSpeed(m_speed->itemData(index).toInt()); });
-    connect(m_workspace, &AnnotationWorkspace::modifiedChanged, this, [this](const QString &stream, bool) {
-        refreshStatus(stream);
-        setWindowModified(m_workspace->hasUnsavedChanges());
+    m_session->setEditorOpener([this](const QString &stream) { return openEditorAsking(stream); });
+    connect(m_session, &WorkbenchSession::problem, m_status, &QLabel::setText);
+    connect(m_session, &WorkbenchSession::bundleChanged, this, [this] {
+        showActiveModel();
+        updateActions();
     });
-    connect(m_workspace, &AnnotationWorkspace::documentChanged, this, [this](const QString &stream) {
+    connect(m_session, &WorkbenchSession::overlaysChanged, this, [this] {
+        m_timeline->setTracks(buildTracks()); // the queue was rebuilt by the session already
+        updatePosition();
+    });
+    connect(m_session, &WorkbenchSession::reviewRebuilt, this, [this] { m_reviewPanel->setQueue(&m_session->review(), &m_session->dataset()); });
+    // A decision taken, undone or redone: the queue shows it and the selection follows it.
+    connect(m_session, &WorkbenchSession::decisionChanged, this, [this](const QString &key) {
+        m_reviewPanel->refresh();
+        if (const int index = m_session->review().indexOf(key); index >= 0 && m_reviewPanel->currentIndex() != index)
+            selectReviewItem(index);
+    });
+    connect(m_speed, &QComboBox::activated, this, [this](int index) { setSpeed(m_speed->itemData(index).toInt()); });
+    connect(m_session->workspace(), &AnnotationWorkspace::modifiedChanged, this, [this](const QString &stream, bool) {
+        refreshStatus(stream);
+        setWindowModified(m_session->workspace()->hasUnsavedChanges());
+    });
+    connect(m_session->workspace(), &AnnotationWorkspace::documentChanged, this, [this](const QString &stream) {
         if (stream != m_stream)
             return;
         if (!m_comparisonDir.isEmpty())
@@ -274,7 +291,7 @@ void MainWindow::syncTimelineScroll()
     m_timelineScroll->setVisible(hidden > 0);
 }
 
-AnnotationEditor *MainWindow::currentEditor() const { return m_workspace->openEditor(m_stream); }
+AnnotationEditor *MainWindow::currentEditor() const { return m_session->workspace()->openEditor(m_stream); }
 
 void MainWindow::setAutosaveInterval(int ms)
 {
@@ -286,23 +303,17 @@ bool MainWindow::isAutosaveActive() const { return m_autosave->isActive(); }
 
 bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
 {
-    Expected<Dataset> ds = Dataset::open(folder);
-    if (!ds) {
+    Expected<Dataset> opened = Dataset::open(folder); // said before anything is asked or closed
+    if (!opened) {
         if (error)
-            *error = ds.error();
+            *error = opened.error();
         if (!quiet)
-            QMessageBox::warning(this, tr("Cannot open the dataset"), ds.error());
+            QMessageBox::warning(this, tr("Cannot open the dataset"), opened.error());
         return false;
     }
-    if (!askToKeepChanges(tr("Open another dataset")))
+    if (!askToKeepChanges(tr("Open another dataset")) || !askAboutRunningJobs(tr("Open another dataset")))
         return false;
     m_playback->stop();
-    m_dataset = std::move(*ds);
-    m_workspace->setDataset(m_dataset);
-    m_overlays.clear();
-    m_suggestions.clear();
-    m_unsavedDecisions.clear();
-    m_mistakes.clear();
     m_traces.clear();
     m_comparisonDir.clear(); // another dataset's streams
     m_comparisonFiles.clear();
@@ -320,44 +331,33 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
     m_timeline->setLength(0);
     m_inspector->setModel(nullptr);
     m_inspector->setSummary(QString());
-    m_model->setDataset(m_dataset);
+    m_session->openDataset(std::move(*opened), m_settings.modelBundle); // nothing of the old one is shown now
+    const Dataset &ds = m_session->dataset();
+    m_model->setDataset(ds);
     // The dataset's own task model, once nothing of the old dataset is selected any more.
-    if (QFileInfo::exists(QDir(m_dataset.root).filePath(QStringLiteral("TASK.json"))))
-        setTaskModel(QDir(m_dataset.root).filePath(QStringLiteral("TASK.json")), nullptr, true);
+    if (QFileInfo::exists(QDir(ds.root).filePath(QStringLiteral("TASK.json"))))
+        setTaskModel(QDir(ds.root).filePath(QStringLiteral("TASK.json")), nullptr, true);
+    else
+        detectStreamMistakes(m_session->overlays().keys());
     m_tree->expandToDepth(1);
     m_tree->resizeColumnToContents(DatasetTreeModel::FramesColumn);
-    setWindowTitle(tr("%1[*] - XTAS Workbench").arg(QDir::toNativeSeparators(m_dataset.root)));
-    m_status->setText(tr("%1 demonstrations, %2 streams, %3 classes")
-                          .arg(m_dataset.demonstrations.size()).arg(m_dataset.streamCount()).arg(m_dataset.vocabulary.size()));
+    setWindowTitle(tr("%1[*] - XTAS Workbench").arg(QDir::toNativeSeparators(ds.root)));
+    m_status->setText(tr("%1 demonstrations, %2 streams, %3 classes").arg(ds.demonstrations.size()).arg(ds.streamCount()).arg(ds.vocabulary.size()));
     m_details->clear();
-    m_timeline->setVocabulary(m_dataset.vocabulary);
+    m_timeline->setVocabulary(ds.vocabulary);
     m_timeline->setMessage(tr("Select a stream in the dataset browser."));
     m_splitMenu->clear();
-    for (const QString &split : m_dataset.splitNames())
+    for (const QString &split : ds.splitNames())
         m_splitMenu->addAction(split, this, [this, split] {
             QStringList streams;
-            for (const StreamRef ref : m_dataset.streamsInSplit(split))
-                streams << m_dataset.stream(ref).name;
+            for (const StreamRef ref : m_session->dataset().streamsInSplit(split))
+                streams << m_session->dataset().stream(ref).name;
             runInference(streams);
         });
-    // The model: the one used last if it still exists, else the dataset's own (models/*/).
-    if (m_bundle.isEmpty() || !QFileInfo::exists(QDir(m_bundle).filePath(QStringLiteral("model.json")))) {
-        m_bundle.clear();
-        if (QFileInfo::exists(QDir(m_settings.modelBundle).filePath(QStringLiteral("model.json"))))
-            m_bundle = m_settings.modelBundle;
-        const QDir models(QDir(m_dataset.root).filePath(QStringLiteral("models")));
-        for (const QString &name : models.entryList(QDir::Dirs | QDir::NoDotAndDotDot, QDir::Name))
-            if (m_bundle.isEmpty() && QFileInfo::exists(models.filePath(name + QStringLiteral("/model.json"))))
-                m_bundle = models.filePath(name);
-    }
-    showActiveModel();
-    const QString predictions = QDir(m_dataset.root).filePath(QStringLiteral("predictions"));
-    if (QFileInfo(predictions).isDir())
-        loadPredictions(predictions, nullptr, true);
     rebuildReview(); // the old dataset's queue must not stay behind
     updateActions();
     if (m_recordSession) {
-        m_settings.rememberDataset(QFileInfo(m_dataset.root).absoluteFilePath());
+        m_settings.rememberDataset(QFileInfo(ds.root).absoluteFilePath());
         saveSettings();
         rebuildRecentMenu();
     }
@@ -367,27 +367,8 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
 bool MainWindow::loadPredictions(const QString &folder, QString *error, bool quiet)
 {
     QStringList problems;
-    int loaded = 0;
-    for (const StreamRef ref : m_dataset.allStreams()) {
-        const StreamInfo &s = m_dataset.stream(ref);
-        int frames = s.frames;
-        if (frames < 0)
-            if (AnnotationEditor *e = m_workspace->openEditor(s.name))
-                frames = e->document().frameCount;
-        auto overlay = loadStreamOverlay(folder, s.name, m_dataset.vocabulary, frames);
-        if (!overlay)
-            problems << overlay.error();
-        else if (overlay->has_value()) {
-            (**overlay).attachSuggestions(m_suggestions.value(s.name));
-            m_overlays.insert(s.name, std::move(**overlay));
-            ++loaded;
-        }
-    }
-    if (loaded == 0 && problems.isEmpty())
-        problems << tr("%1: no predictions for any stream of this dataset (expected <stream>.txt or <stream>.logits.npy)").arg(folder);
-    detectStreamMistakes(m_overlays.keys());
-    rebuildTracks();
-    updatePosition();
+    const int loaded = m_session->loadPredictions(folder, &problems);
+    detectStreamMistakes(m_session->overlays().keys());
     m_status->setText(tr("Predictions for %1 streams loaded from %2").arg(loaded).arg(QDir::toNativeSeparators(folder)));
     if (!problems.isEmpty()) {
         if (error)
@@ -400,19 +381,13 @@ bool MainWindow::loadPredictions(const QString &folder, QString *error, bool qui
 
 bool MainWindow::loadSuggestions(const QString &file, QString *error, bool quiet)
 {
-    auto loaded = loadVlmSuggestions(file, m_dataset.vocabulary);
-    if (!loaded) {
+    if (auto loaded = m_session->loadSuggestions(file); !loaded) {
         if (error)
             *error = loaded.error();
         if (!quiet)
             QMessageBox::warning(this, tr("Cannot load the VLM suggestions"), loaded.error());
         return false;
     }
-    m_suggestions = std::move(*loaded);
-    for (auto it = m_overlays.begin(); it != m_overlays.end(); ++it)
-        it->attachSuggestions(m_suggestions.value(it.key()));
-    rebuildTracks();
-    updatePosition();
     return true;
 }
 
@@ -432,11 +407,11 @@ void MainWindow::showSelection()
     const QModelIndex current = m_tree->currentIndex().siblingAtColumn(0);
     QString name = current.data(DatasetTreeModel::StreamNameRole).toString();
     if (name.isEmpty()) { // a demonstration row: its first view
-        for (const Demonstration &d : m_dataset.demonstrations)
+        for (const Demonstration &d : m_session->dataset().demonstrations)
             if (d.id == current.data(DatasetTreeModel::DemonstrationRole).toString())
                 name = d.streams.front().name;
     }
-    const StreamRef ref = m_dataset.find(name);
+    const StreamRef ref = m_session->dataset().find(name);
     if (!ref.isValid()) {
         m_details->clear();
         return;
@@ -447,8 +422,8 @@ void MainWindow::showSelection()
 
 void MainWindow::showDetails(StreamRef ref)
 {
-    const Demonstration &demo = m_dataset.demonstration(ref);
-    const StreamInfo &s = m_dataset.stream(ref);
+    const Demonstration &demo = m_session->dataset().demonstration(ref);
+    const StreamInfo &s = m_session->dataset().stream(ref);
     const auto file = [](const QString &rel) { return rel.isEmpty() ? tr("(none)") : rel.toHtmlEscaped(); };
     QString html = QStringLiteral("<h3>%1</h3><table>").arg(s.name.toHtmlEscaped());
     const auto row = [&html](const QString &key, const QString &value) {
@@ -463,20 +438,20 @@ void MainWindow::showDetails(StreamRef ref)
     row(tr("Video"), file(s.video));
     row(tr("Features"), file(s.features));
     row(tr("Labels"), file(s.labels));
-    row(tr("Annotation"), DatasetTreeModel::statusText(m_dataset.annotationStatus(ref)));
+    row(tr("Annotation"), DatasetTreeModel::statusText(m_session->dataset().annotationStatus(ref)));
     html += QStringLiteral("</table>");
     m_details->setHtml(html);
 }
 
 int MainWindow::streamOffset() const
 {
-    const StreamRef ref = m_dataset.find(m_stream);
-    return ref.isValid() ? m_dataset.stream(ref).frameOffset : 0;
+    const StreamRef ref = m_session->dataset().find(m_stream);
+    return ref.isValid() ? m_session->dataset().stream(ref).frameOffset : 0;
 }
 
 void MainWindow::activateStream(const QString &name)
 {
-    const StreamRef ref = m_dataset.find(name);
+    const StreamRef ref = m_session->dataset().find(name);
     if (!ref.isValid() || name == m_stream)
         return;
     m_playback->stop();
@@ -484,28 +459,28 @@ void MainWindow::activateStream(const QString &name)
     m_stream = name;
     if (!sameDemo) {
         m_demo = ref.demo;
-        m_video->setDemonstration(m_dataset, m_dataset.demonstration(ref), name);
+        m_video->setDemonstration(m_session->dataset(), m_session->dataset().demonstration(ref), name);
         m_playhead = 0;
     } else {
         for (int i = 0; i < m_video->viewCount(); ++i)
-            m_video->view(i)->setActive(m_dataset.demonstration(ref).streams[std::size_t(i)].name == name);
+            m_video->view(i)->setActive(m_session->dataset().demonstration(ref).streams[std::size_t(i)].name == name);
     }
-    const StreamInfo &s = m_dataset.stream(ref);
+    const StreamInfo &s = m_session->dataset().stream(ref);
     Expected<AnnotationEditor *> editor = editorFor(name);
     int length = m_video->length();
     if (editor) {
-        m_undoGroup->setActiveStack((*editor)->undoStack());
+        m_session->undoGroup()->setActiveStack((*editor)->undoStack());
         m_timeline->setGroundTruth((*editor)->model(), s.frameOffset, s.view.isEmpty() ? tr("Ground truth") : tr("Ground truth (%1)").arg(s.view));
         m_inspector->setModel((*editor)->model());
         length = std::max(length, s.frameOffset + (*editor)->document().frameCount);
     } else {
-        m_undoGroup->setActiveStack(nullptr);
+        m_session->undoGroup()->setActiveStack(nullptr);
         m_timeline->setGroundTruth(nullptr, 0, QString());
         m_timeline->setMessage(editor.error());
         m_inspector->setModel(nullptr);
         m_status->setText(editor.error());
     }
-    for (const StreamInfo &view : m_dataset.demonstration(ref).streams)
+    for (const StreamInfo &view : m_session->dataset().demonstration(ref).streams)
         length = std::max(length, view.frameOffset + std::max(0, view.frames));
     m_playback->setFps(s.fps);
     m_playback->setLength(length);
@@ -519,43 +494,37 @@ void MainWindow::activateStream(const QString &name)
     updateActions();
 }
 
-Expected<AnnotationEditor *> MainWindow::editorFor(const QString &stream)
+Expected<AnnotationEditor *> MainWindow::editorFor(const QString &stream) { return m_session->editor(stream); }
+
+Expected<AnnotationEditor *> MainWindow::openEditorAsking(const QString &stream)
 {
-    const bool wasOpen = m_workspace->openEditor(stream) != nullptr;
-    Expected<AnnotationEditor *> editor = m_workspace->editor(stream);
-    const StreamRef ref = m_dataset.find(stream);
+    Expected<AnnotationEditor *> editor = m_session->workspace()->editor(stream);
+    const Dataset &ds = m_session->dataset();
+    const StreamRef ref = ds.find(stream);
     // Only the label file can be started over: a broken annotation document is the user's work.
-    if (!editor && ref.isValid() && !m_dataset.stream(ref).labels.isEmpty() && !QFileInfo::exists(m_dataset.annotationPath(ref))) {
+    if (!editor && ref.isValid() && !ds.stream(ref).labels.isEmpty() && !QFileInfo::exists(ds.annotationPath(ref)))
         editor = offerFreshStart(stream, editor.error());
-        if (editor) {
-            m_undoGroup->addStack((*editor)->undoStack());
-            offerRecovery(*editor); // an autosave of the work started over before a crash
-        }
-        return editor;
-    }
-    if (editor && !wasOpen) {
-        m_undoGroup->addStack((*editor)->undoStack());
-        offerRecovery(*editor);
-    }
+    if (editor)
+        offerRecovery(*editor); // an autosave (also of work started over) from before a crash
     return editor;
 }
 
 Expected<AnnotationEditor *> MainWindow::offerFreshStart(const QString &stream, const QString &why)
 {
-    const StreamInfo &info = m_dataset.stream(m_dataset.find(stream));
+    const StreamInfo &info = m_session->dataset().stream(m_session->dataset().find(stream));
     struct Start {
         QString answer;
         AnnotationDocument doc;
         QString step;
     };
     std::vector<Start> starts;
-    if (auto readable = m_workspace->readableLabels(stream)) {
+    if (auto readable = m_session->workspace()->readableLabels(stream)) {
         const int frames = readable->frameCount;
         starts.push_back({tr("Start from the readable part (%1 of %2 frames labelled)").arg(frames - readable->unlabelledFrames()).arg(frames),
                           *readable, tr("Start from the readable part of %1").arg(QFileInfo(info.labels).fileName())});
     }
-    const auto overlay = m_overlays.constFind(stream);
-    if (overlay != m_overlays.constEnd() && (info.frames < 0 || overlay->frameCount() == info.frames))
+    const auto overlay = m_session->overlays().constFind(stream);
+    if (overlay != m_session->overlays().constEnd() && (info.frames < 0 || overlay->frameCount() == info.frames))
         starts.push_back({tr("Start from the prediction"),
                           AnnotationDocument::fromLabels(stream, overlay->prediction, Provenance::Model, QString(), QDateTime::currentDateTimeUtc()),
                           tr("Start from the prediction")});
@@ -575,7 +544,7 @@ Expected<AnnotationEditor *> MainWindow::offerFreshStart(const QString &stream, 
         return makeError(why);
     // An empty track is no undo step and nothing unsaved: the editor starts on it as it is.
     const Start &start = starts[std::size_t(chosen)];
-    return m_workspace->startEditor(stream, start.doc, start.step);
+    return m_session->workspace()->startEditor(stream, start.doc, start.step);
 }
 
 void MainWindow::rebuildTracks()
@@ -587,19 +556,19 @@ void MainWindow::rebuildTracks()
 std::vector<TimelineTrack> MainWindow::buildTracks() const
 {
     std::vector<TimelineTrack> tracks;
-    if (m_demo < 0 || m_demo >= int(m_dataset.demonstrations.size()))
+    if (m_demo < 0 || m_demo >= int(m_session->dataset().demonstrations.size()))
         return tracks;
     if (m_live) { // what was known at the playhead, nothing later
         appendIntentTracks(tracks);
         return tracks;
     }
-    const Demonstration &demo = m_dataset.demonstrations[std::size_t(m_demo)];
-    const Vocabulary &vocab = m_dataset.vocabulary;
+    const Demonstration &demo = m_session->dataset().demonstrations[std::size_t(m_demo)];
+    const Vocabulary &vocab = m_session->dataset().vocabulary;
     const auto viewName = [](const StreamInfo &s) { return s.view.isEmpty() ? s.name : s.view; };
     // A prediction track per view; the uncertainty tracks of the selected stream.
     for (const StreamInfo &s : demo.streams) {
-        const auto it = m_overlays.constFind(s.name);
-        if (it == m_overlays.constEnd())
+        const auto it = m_session->overlays().constFind(s.name);
+        if (it == m_session->overlays().constEnd())
             continue;
         TimelineTrack t;
         t.name = tr("Prediction (%1)").arg(viewName(s));
@@ -607,8 +576,8 @@ std::vector<TimelineTrack> MainWindow::buildTracks() const
         t.segments = segmentsFromLabels(it->prediction);
         tracks.push_back(std::move(t));
     }
-    const auto it = m_overlays.constFind(m_stream);
-    if (it != m_overlays.constEnd()) {
+    const auto it = m_session->overlays().constFind(m_stream);
+    if (it != m_session->overlays().constEnd()) {
         const StreamOverlay *overlay = &*it;
         const int offset = streamOffset();
         if (!overlay->confidence.empty()) {
@@ -628,11 +597,11 @@ std::vector<TimelineTrack> MainWindow::buildTracks() const
             t.maxValue = std::max(2.0f, *std::max_element(overlay->setSize.begin(), overlay->setSize.end()));
             // Looked up at hover time: the overlay table may have changed since.
             t.tooltip = [this, stream = m_stream](int frame) {
-                const auto found = m_overlays.constFind(stream);
-                if (found == m_overlays.constEnd() || frame >= int(found->setSize.size()))
+                const auto found = m_session->overlays().constFind(stream);
+                if (found == m_session->overlays().constEnd() || frame >= int(found->setSize.size()))
                     return QString();
                 const StreamOverlay *overlay = &*found;
-                const Vocabulary &vocab = m_dataset.vocabulary;
+                const Vocabulary &vocab = m_session->dataset().vocabulary;
                 QStringList members;
                 for (int c : overlay->setMembers(frame)) {
                     const float p = overlay->probability(c, frame);
@@ -704,13 +673,13 @@ void MainWindow::updatePosition()
     const int row = currentSegment();
     m_timeline->setSelectedSegment(row);
     m_inspector->setCurrentRow(row);
-    const StreamRef ref = m_dataset.find(m_stream);
+    const StreamRef ref = m_session->dataset().find(m_stream);
     if (!ref.isValid()) {
         m_position->clear();
         return;
     }
-    const Demonstration &demo = m_dataset.demonstration(ref);
-    const Rational fps = m_dataset.stream(ref).fps;
+    const Demonstration &demo = m_session->dataset().demonstration(ref);
+    const Rational fps = m_session->dataset().stream(ref).fps;
     QStringList views;
     for (const StreamInfo &s : demo.streams)
         if (demo.streams.size() > 1)
@@ -721,12 +690,12 @@ void MainWindow::updatePosition()
     // The inspector: the ground-truth segment, then what each view's model says at this instant.
     // The stream's own frames, as the segment table and the edits count them; the demonstration
     // frame (the ruler's) beside it on a view that starts later.
-    const int offset = m_dataset.stream(ref).frameOffset;
+    const int offset = m_session->dataset().stream(ref).frameOffset;
     const int frame = m_playhead - offset;
     QString html = offset == 0 ? tr("<b>Frame %1</b> (%2)").arg(frame).arg(formatFrameTime(frame, fps))
                                : tr("<b>Frame %1</b> of %2 (%3; demonstration frame %4)")
                                      .arg(frame).arg(m_stream.toHtmlEscaped(), formatFrameTime(frame, fps)).arg(m_playhead);
-    const Vocabulary &vocab = m_dataset.vocabulary;
+    const Vocabulary &vocab = m_session->dataset().vocabulary;
     if (const AnnotationEditor *e = currentEditor(); e && row >= 0) {
         const AnnotatedSegment &s = e->document().segments[std::size_t(row)];
         // Half-open as in the segment table ("End (excl.)"): the end is the first frame after it.
@@ -737,9 +706,9 @@ void MainWindow::updatePosition()
                     .arg(SegmentTrackModel::provenanceText(s.source), s.author.isEmpty() ? QString() : tr(" by %1").arg(s.author.toHtmlEscaped()));
     }
     for (const StreamInfo &s : demo.streams) {
-        const auto it = m_overlays.constFind(s.name);
+        const auto it = m_session->overlays().constFind(s.name);
         const int frame = m_playhead - s.frameOffset;
-        if (it == m_overlays.constEnd() || frame < 0 || frame >= it->frameCount())
+        if (it == m_session->overlays().constEnd() || frame < 0 || frame >= it->frameCount())
             continue;
         html += tr("<p><b>Prediction (%1)</b>: %2").arg(s.view.isEmpty() ? s.name : s.view, vocab.displayName(it->prediction[std::size_t(frame)]).toHtmlEscaped());
         if (!it->confidence.empty())
@@ -761,11 +730,11 @@ void MainWindow::updatePosition()
 
 void MainWindow::refreshStatus(const QString &stream)
 {
-    const StreamRef ref = m_dataset.find(stream);
+    const StreamRef ref = m_session->dataset().find(stream);
     if (!ref.isValid())
         return;
-    const AnnotationEditor *e = m_workspace->openEditor(stream);
-    m_model->setStreamStatus(stream, DatasetTreeModel::statusText(m_dataset.annotationStatus(ref)), e && e->isModified());
+    const AnnotationEditor *e = m_session->workspace()->openEditor(stream);
+    m_model->setStreamStatus(stream, DatasetTreeModel::statusText(m_session->dataset().annotationStatus(ref)), e && e->isModified());
     if (stream == m_stream)
         showDetails(ref); // its Annotation row says the same as the browser
 }
@@ -802,6 +771,9 @@ void MainWindow::closeEvent(QCloseEvent *event)
     if (m_recordSession) {
         m_settings.lastStream = m_stream;
         m_settings.lastFrame = m_playhead;
+        const bool zoomed = m_timeline->visibleFrames() < m_timeline->length() - 0.5; // the whole stream is the default
+        m_settings.lastFramesPerPixel = zoomed ? m_timeline->framesPerPixel() : 0.0;
+        m_settings.lastFirstFrame = zoomed ? m_timeline->firstFrame() : 0.0;
     }
     saveSettings();
     m_playback->stop();

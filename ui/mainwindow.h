@@ -10,6 +10,7 @@
 #include "annotation/annotationworkspace.h"
 #include "review/reviewqueue.h"
 #include "review/streamoverlay.h"
+#include "session/workbenchsession.h"
 #include "settings/workbenchsettings.h"
 #include "data/dataset.h"
 #include "intent/anticipation.h"
@@ -27,6 +28,7 @@ class QComboBox;
 class QHBoxLayout;
 class QScrollBar;
 class QLabel;
+class QTabWidget;
 class QTextBrowser;
 class QTimer;
 class QTreeView;
@@ -60,11 +62,13 @@ public:
     // Opens `folder`; on failure shows the error (unless `quiet`) and keeps the current dataset.
     // Asks first when there are unsaved changes. `<folder>/predictions`, when present, is loaded.
     bool openDataset(const QString &folder, QString *error = nullptr, bool quiet = false);
-    const Dataset &dataset() const { return m_dataset; }
+    const Dataset &dataset() const { return m_session->dataset(); }
+    // The session state the window shows (dataset, annotation, overlays, review, model, jobs).
+    WorkbenchSession *session() const { return m_session; }
     bool selectStream(const QString &name);
     QString currentStream() const { return m_stream; }
     AnnotationEditor *currentEditor() const;
-    AnnotationWorkspace *workspace() const { return m_workspace; }
+    AnnotationWorkspace *workspace() const { return m_session->workspace(); }
 
     // Prediction folder of `xtas predict` and suggestions.json of `xtas vlm` as timeline tracks.
     bool loadPredictions(const QString &folder, QString *error = nullptr, bool quiet = false);
@@ -77,7 +81,7 @@ public:
     void setChoice(Choice choice) { m_choose = std::move(choice); }
 
     // Model in the loop. The model bundle used for inference (default: the dataset's models/).
-    QString modelBundle() const { return m_bundle; }
+    QString modelBundle() const { return m_session->bundle(); }
     QString activeModelText() const;
     void setModelBundle(const QString &folder);
     // Queues an inference job on these streams; their overlays replace the old ones when done.
@@ -92,11 +96,11 @@ public:
     // `calibrate` is given, `xtas calibrate CALIBRATE` on the new bundle; returns the training job.
     Job *startTraining(const QStringList &arguments, const QString &outBundle, const QStringList &calibrate = {});
     // Whether the chosen bundle has temperature and conformal thresholds (model.json "calibration").
-    bool modelIsCalibrated() const { return m_bundleCalibrated; }
-    JobQueue *jobs() const { return m_jobs; }
+    bool modelIsCalibrated() const { return m_session->bundleIsCalibrated(); }
+    JobQueue *jobs() const { return m_session->jobs(); }
     JobsPanel *jobsPanel() const { return m_jobsPanel; }
     ReviewPanel *reviewPanel() const { return m_reviewPanel; }
-    const ReviewQueue &reviewQueue() const { return m_review; }
+    const ReviewQueue &reviewQueue() const { return m_session->review(); }
     // The review gestures (the panel's keys call these); each is one undo step on the stream.
     bool acceptSuggestion(int index);
     bool rejectSuggestion(int index);
@@ -105,7 +109,7 @@ public:
     int acceptAll(AcceptRule rule);
     // Asks the configured VLM about the flagged segments of `stream` (a background job).
     Job *askVlm(const QString &stream);
-    QString reviewPath() const;
+    QString reviewPath() const { return m_session->reviewPath(); }
     // The xtas program the jobs run: $XTAS_CLI, else next to this program, else on PATH.
     static QString xtasProgram();
     // For tests: how long closing waits for cancelled jobs to end before it closes anyway (15 s).
@@ -116,8 +120,8 @@ public:
     // Where the last session stopped: reopens the most recent dataset at its stream and frame.
     // False (and nothing changed) when there is none or it cannot be opened any more.
     bool restoreSession();
-    // Whether opening datasets and closing record the session (recent datasets, stream, frame);
-    // off for screenshots.
+    // Whether opening datasets and closing record the session (recent datasets, stream, frame,
+    // zoom) and inference results are kept with the dataset; off for screenshots.
     void setSessionRecorded(bool on) { m_recordSession = on; }
     // Selects the dataset's first stream (the first screen of a fresh start).
     bool selectFirstStream();
@@ -133,6 +137,8 @@ public:
     void seek(int demoFrame);
     int currentSegment() const;
     void applyPendingDigits();
+    // Digits typed that could still become a two-digit class: the timer applies them (tests fire it by hand).
+    const QTimer *pendingDigitsTimer() const { return m_digitTimer; }
 
     QTreeView *browser() const { return m_tree; }
     TimelineWidget *timeline() const { return m_timeline; }
@@ -151,7 +157,7 @@ public:
     bool learnTaskModel(QString *error = nullptr);
     // An `xtas mistakes` folder (<stream>.mistakes.json) as the Mistakes track and review items.
     bool loadMistakes(const QString &folder, QString *error = nullptr, bool quiet = false);
-    std::vector<Mistake> mistakesOf(const QString &stream) const { return m_mistakes.value(stream); }
+    std::vector<Mistake> mistakesOf(const QString &stream) const { return m_session->mistakes().value(stream); }
     // Live mode: the causal model's view up to the playhead and the Now / Next panel. Turning it
     // on computes the current stream's trace in the background (the job is returned) unless it
     // is known; it needs a task model and a causal bundle (the chosen one, else the first causal
@@ -223,7 +229,9 @@ private:
     void openSettingsDialog();
     void openExtractDialog();
     void reloadDatasetFiles();
-    bool askAboutRunningJobs();
+    // Running jobs are cancelled for `why` (empty: quitting); false when the user says no.
+    bool askAboutRunningJobs(const QString &why = QString());
+    Expected<AnnotationEditor *> openEditorAsking(const QString &stream);
     void askDeferredQuestions();
     void rebuildReview();
     // The editor of `stream`, opened on first use, offering an autosave of it back. When the
@@ -231,12 +239,11 @@ private:
     // an empty track instead (`why`: the reason it cannot be used).
     Expected<AnnotationEditor *> editorFor(const QString &stream);
     Expected<AnnotationEditor *> offerFreshStart(const QString &stream, const QString &why);
-    // Review decisions go to annotations/review.json when their stream's annotation is saved.
-    void writeReviewDecisions(const QStringList &savedStreams);
     void cancelJobsAndWait();
     void selectReviewItem(int index);
-    void setReviewDecision(const QString &key, ReviewDecision decision, int label);
-    bool pushReviewStep(int index, std::optional<int> label, Provenance source, ReviewDecision decision, const QString &text);
+    // A review request's result: on success the next pending item is selected, else the reason is shown.
+    bool reviewDone(const Expected<void> &result);
+    QStringList reviewScope() const;
 
     // Editing and navigation gestures (the actions call these).
     void relabelCurrent(int label);
@@ -270,9 +277,7 @@ private:
     const Comparison &comparisonOfCurrentStream() const;
 
     QString m_sampleFolder;
-    Dataset m_dataset;
-    AnnotationWorkspace *m_workspace;
-    QUndoGroup *m_undoGroup;
+    WorkbenchSession *m_session;
     DatasetTreeModel *m_model = nullptr;
     QTreeView *m_tree = nullptr;
     QTextBrowser *m_details = nullptr;
@@ -288,8 +293,6 @@ private:
     QTimer *m_autosave = nullptr;
     QTimer *m_digitTimer = nullptr;
     QString m_digits;
-    QHash<QString, StreamOverlay> m_overlays;
-    QHash<QString, std::vector<VlmSuggestionView>> m_suggestions;
     int m_demo = -1;
     QString m_stream;
     int m_playhead = 0;
@@ -303,10 +306,10 @@ private:
     enum class JobsWait { None, Waiting, Over } m_jobsWait = JobsWait::None;
     std::vector<std::function<void()>> m_deferredQuestions; // questions that came up meanwhile
     WorkbenchSettings m_settings;
-    QString m_bundle;
-    bool m_bundleCalibrated = false;
-    JobQueue *m_jobs = nullptr;
     JobsPanel *m_jobsPanel = nullptr;
+    QTabWidget *m_sideTabs = nullptr; // inspector, review, jobs, now / next
+    QMenu *m_viewMenu = nullptr;
+    QMenu *m_modelMenu = nullptr;
     QMenu *m_splitMenu = nullptr;
     QMenu *m_recentMenu = nullptr;
     QLabel *m_modelLabel = nullptr; // the active model, always in view
@@ -316,8 +319,6 @@ private:
     bool m_recordSession = true;
     void rebuildRecentMenu();
     void saveSettings();
-    ReviewQueue m_review;
-    ReviewQueue::DecisionChanges m_unsavedDecisions;
     ReviewPanel *m_reviewPanel = nullptr;
     std::shared_ptr<const TaskModel> m_task;         // shared with the Now / Next panel and live jobs
     QString m_taskPath;
@@ -325,7 +326,6 @@ private:
     // Live mode, per stream, for the bundle and task model below (a job for an older one is dropped).
     QHash<QString, std::shared_ptr<const StreamTrace>> m_traces;
     QString m_tracesBundle;                          // the causal bundle Live mode runs
-    QHash<QString, std::vector<Mistake>> m_mistakes; // detected, stream frames
     NowNextPanel *m_nowNext = nullptr;
     QString m_comparisonDir;
     std::map<QString, QString> m_comparisonFiles; // stream -> file of the compared folder

@@ -56,12 +56,12 @@ void MainWindow::createActions()
     m_recentMenu->setObjectName(QStringLiteral("recentMenu"));
     file->addSeparator();
     named(file->addAction(tr("Load &Predictions..."), this, [this] {
-        const QString dir = QFileDialog::getExistingDirectory(this, tr("Prediction Folder (xtas predict --out)"), m_dataset.root);
+        const QString dir = QFileDialog::getExistingDirectory(this, tr("Prediction Folder (xtas predict --out)"), m_session->dataset().root);
         if (!dir.isEmpty())
             loadPredictions(dir);
     }), QStringLiteral("loadPredictions"));
     named(file->addAction(tr("Load &VLM Suggestions..."), this, [this] {
-        const QString f = QFileDialog::getOpenFileName(this, tr("VLM Suggestions (xtas vlm --out)"), m_dataset.root, tr("suggestions.json (*.json)"));
+        const QString f = QFileDialog::getOpenFileName(this, tr("VLM Suggestions (xtas vlm --out)"), m_session->dataset().root, tr("suggestions.json (*.json)"));
         if (!f.isEmpty())
             loadSuggestions(f);
     }), QStringLiteral("loadSuggestions"));
@@ -78,20 +78,20 @@ void MainWindow::createActions()
     named(file->addAction(tr("&Quit"), qApp, &QApplication::closeAllWindows), QStringLiteral("quit"))->setShortcut(QKeySequence::Quit);
 
     QMenu *edit = menuBar()->addMenu(tr("&Edit"));
-    QAction *undo = named(m_undoGroup->createUndoAction(this, tr("&Undo")), QStringLiteral("undo"));
+    QAction *undo = named(m_session->undoGroup()->createUndoAction(this, tr("&Undo")), QStringLiteral("undo"));
     undo->setShortcut(QKeySequence::Undo);
-    QAction *redo = named(m_undoGroup->createRedoAction(this, tr("&Redo")), QStringLiteral("redo"));
+    QAction *redo = named(m_session->undoGroup()->createRedoAction(this, tr("&Redo")), QStringLiteral("redo"));
     redo->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)});
     edit->addAction(undo);
     edit->addAction(redo);
     // Say what was undone: the group's own slot has run when triggered() reaches us.
     connect(undo, &QAction::triggered, this, [this] {
-        if (!m_undoGroup->redoText().isEmpty())
-            m_status->setText(tr("Undone: %1").arg(m_undoGroup->redoText()));
+        if (!m_session->undoGroup()->redoText().isEmpty())
+            m_status->setText(tr("Undone: %1").arg(m_session->undoGroup()->redoText()));
     });
     connect(redo, &QAction::triggered, this, [this] {
-        if (!m_undoGroup->undoText().isEmpty())
-            m_status->setText(tr("Redone: %1").arg(m_undoGroup->undoText()));
+        if (!m_session->undoGroup()->undoText().isEmpty())
+            m_status->setText(tr("Redone: %1").arg(m_session->undoGroup()->undoText()));
     });
     edit->addSeparator();
     addPlayerAction(edit, QStringLiteral("relabel"), tr("Re&label Segment..."), {QKeySequence(Qt::Key_F2), QKeySequence(Qt::Key_Return)},
@@ -137,6 +137,7 @@ void MainWindow::createActions()
                     [this] { setSpeed(PlaybackClock::slowerQuarters(m_playback->speedQuarters())); });
 
     QMenu *view = menuBar()->addMenu(tr("&View"));
+    m_viewMenu = view;
     addPlayerAction(view, QStringLiteral("zoomIn"), tr("Zoom &In"), {QKeySequence::ZoomIn, QKeySequence(Qt::Key_Plus), QKeySequence(Qt::Key_Equal)},
                     [this] { m_timeline->zoomIn(); });
     addPlayerAction(view, QStringLiteral("zoomOut"), tr("Zoom &Out"), {QKeySequence::ZoomOut, QKeySequence(Qt::Key_Minus)}, [this] { m_timeline->zoomOut(); });
@@ -166,22 +167,22 @@ void MainWindow::updateActions()
         if (QAction *a = action(QString::fromLatin1(name)))
             a->setEnabled(editable);
     if (QAction *a = action(QStringLiteral("saveAll")))
-        a->setEnabled(m_workspace->hasUnsavedChanges() || editable);
+        a->setEnabled(m_session->workspace()->hasUnsavedChanges() || editable);
     for (const char *name : {"loadPredictions", "loadSuggestions", "fineTune", "extractFeatures", "compare"})
         if (QAction *a = action(QString::fromLatin1(name)))
-            a->setEnabled(!m_dataset.root.isEmpty());
+            a->setEnabled(!m_session->dataset().root.isEmpty());
     for (const char *name : {"inferStream", "inferDemo"})
         if (QAction *a = action(QString::fromLatin1(name)))
-            a->setEnabled(!m_bundle.isEmpty() && !m_stream.isEmpty());
+            a->setEnabled(!m_session->bundle().isEmpty() && !m_stream.isEmpty());
     if (m_splitMenu)
-        m_splitMenu->setEnabled(!m_bundle.isEmpty());
+        m_splitMenu->setEnabled(!m_session->bundle().isEmpty());
     if (QAction *a = action(QStringLiteral("closeComparison")))
         a->setEnabled(!m_comparisonDir.isEmpty());
 }
 
 void MainWindow::openDialog()
 {
-    const QString folder = QFileDialog::getExistingDirectory(this, tr("Open Dataset Folder"), m_dataset.root);
+    const QString folder = QFileDialog::getExistingDirectory(this, tr("Open Dataset Folder"), m_session->dataset().root);
     if (!folder.isEmpty())
         openDataset(folder);
 }
@@ -212,7 +213,7 @@ void MainWindow::openLabelPalette()
     if (!e || row < 0)
         return;
     const QString stream = m_stream;
-    LabelPalette palette(m_dataset.vocabulary, e->document().segments[std::size_t(row)].label, this);
+    LabelPalette palette(m_session->dataset().vocabulary, e->document().segments[std::size_t(row)].label, this);
     if (palette.exec() == QDialog::Accepted && palette.chosenLabel() != LabelPalette::kNone && stream == m_stream && currentEditor() == e)
         reportEdit(e->relabel(row, palette.chosenLabel()));
 }
@@ -221,7 +222,7 @@ void MainWindow::typeDigit(int digit)
 {
     m_digits += QString::number(digit);
     // Apply as soon as no further digit could make a valid class number.
-    if (m_digits.toInt() * 10 >= m_dataset.vocabulary.size())
+    if (m_digits.toInt() * 10 >= m_session->dataset().vocabulary.size())
         applyPendingDigits();
     else
         m_digitTimer->start();
@@ -234,8 +235,8 @@ void MainWindow::applyPendingDigits()
         return;
     const int label = m_digits.toInt();
     m_digits.clear();
-    if (label >= m_dataset.vocabulary.size()) {
-        m_status->setText(tr("There is no class %1 (the vocabulary has %2)").arg(label).arg(m_dataset.vocabulary.size()));
+    if (label >= m_session->dataset().vocabulary.size()) {
+        m_status->setText(tr("There is no class %1 (the vocabulary has %2)").arg(label).arg(m_session->dataset().vocabulary.size()));
         return;
     }
     relabelCurrent(label);
@@ -320,26 +321,20 @@ void MainWindow::saveCurrent()
 {
     if (m_stream.isEmpty())
         return;
-    if (auto ok = m_workspace->save(m_stream); !ok) {
+    if (auto ok = m_session->save(m_stream); !ok) {
         QMessageBox::critical(this, tr("Not saved"), ok.error());
         return;
     }
-    writeReviewDecisions({m_stream});
     refreshStatus(m_stream);
-    m_status->setText(tr("Saved %1").arg(QDir::toNativeSeparators(m_dataset.annotationPath(m_dataset.find(m_stream)))));
+    m_status->setText(tr("Saved %1").arg(QDir::toNativeSeparators(m_session->dataset().annotationPath(m_session->dataset().find(m_stream)))));
 }
 
 void MainWindow::saveAll()
 {
-    const QStringList streams = m_workspace->modifiedStreams();
-    const QStringList errors = m_workspace->saveAll();
-    QStringList saved;
-    for (const QString &s : streams) {
+    const QStringList streams = m_session->workspace()->modifiedStreams();
+    const QStringList errors = m_session->saveAll();
+    for (const QString &s : streams)
         refreshStatus(s);
-        if (!m_workspace->openEditor(s)->isModified())
-            saved << s;
-    }
-    writeReviewDecisions(saved);
     if (!errors.isEmpty())
         QMessageBox::critical(this, tr("Some annotations were not saved"), errors.join(QLatin1Char('\n')));
     else
@@ -352,7 +347,7 @@ void MainWindow::exportGroundTruth()
     if (!e)
         return;
     const QString path = QFileDialog::getSaveFileName(this, tr("Export Ground Truth"),
-                                                      QDir(m_dataset.root).filePath(m_stream + QStringLiteral(".txt")), tr("Label files (*.txt)"));
+                                                      QDir(m_session->dataset().root).filePath(m_stream + QStringLiteral(".txt")), tr("Label files (*.txt)"));
     if (path.isEmpty())
         return;
     if (auto ok = e->exportGroundTruth(path); !ok)
@@ -366,16 +361,16 @@ void MainWindow::importGroundTruth()
     AnnotationEditor *e = currentEditor();
     if (!e)
         return;
-    const QString path = QFileDialog::getOpenFileName(this, tr("Import Ground Truth"), m_dataset.root, tr("Label files (*.txt)"));
+    const QString path = QFileDialog::getOpenFileName(this, tr("Import Ground Truth"), m_session->dataset().root, tr("Label files (*.txt)"));
     if (!path.isEmpty())
         reportEdit(e->importGroundTruth(path));
 }
 
 bool MainWindow::askToKeepChanges(const QString &why)
 {
-    const QStringList modified = m_workspace->modifiedStreams();
+    const QStringList modified = m_session->workspace()->modifiedStreams();
     if (modified.isEmpty()) {
-        m_workspace->discardAllRecovery(); // a clean exit leaves no autosave of this session behind
+        m_session->workspace()->discardAllRecovery(); // a clean exit leaves no autosave of this session behind
         return true;
     }
     const QMessageBox::StandardButton answer =
@@ -384,21 +379,20 @@ bool MainWindow::askToKeepChanges(const QString &why)
     if (answer == QMessageBox::Cancel)
         return false;
     if (answer == QMessageBox::Save) {
-        const QStringList errors = m_workspace->saveAll();
+        const QStringList errors = m_session->saveAll();
         if (!errors.isEmpty()) {
             QMessageBox::critical(this, tr("Not saved"), errors.join(QLatin1Char('\n')));
             return false; // keep the window: the changes are still only here
         }
-        writeReviewDecisions(modified);
         return true;
     }
-    m_workspace->discardAllRecovery();
+    m_session->workspace()->discardAllRecovery();
     return true;
 }
 
 void MainWindow::offerRecovery(AnnotationEditor *editor)
 {
-    auto found = m_workspace->recovery(editor->stream());
+    auto found = m_session->workspace()->recovery(editor->stream());
     if (!found) {
         m_status->setText(found.error());
         return;
@@ -414,12 +408,12 @@ void MainWindow::offerRecovery(AnnotationEditor *editor)
     if (answer == 0)
         reportEdit(editor->replace(r.document, tr("Recover autosaved changes")));
     else if (answer == 1)
-        m_workspace->discardRecovery(editor->stream());
+        m_session->workspace()->discardRecovery(editor->stream());
 }
 
 void MainWindow::autosaveNow()
 {
-    const QStringList errors = m_workspace->autosave();
+    const QStringList errors = m_session->workspace()->autosave();
     if (!errors.isEmpty())
         m_status->setText(tr("Autosave failed: %1").arg(errors.front()));
 }

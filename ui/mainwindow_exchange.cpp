@@ -29,7 +29,7 @@ void MainWindow::createExchangeActions(QMenu *file)
 {
     QAction *exportAs = file->addAction(tr("Export Annotation &As..."), this, [this] {
         const QString path = QFileDialog::getSaveFileName(this, tr("Export Annotation (ELAN, CSV, Label Studio)"),
-                                                          QDir(m_dataset.root).filePath(m_stream + QStringLiteral(".eaf")), tr(kTrackFilters));
+                                                          QDir(m_session->dataset().root).filePath(m_stream + QStringLiteral(".eaf")), tr(kTrackFilters));
         QString error;
         if (!path.isEmpty() && !exportAnnotation(path, &error))
             QMessageBox::critical(this, tr("Not exported"), error);
@@ -37,7 +37,7 @@ void MainWindow::createExchangeActions(QMenu *file)
     exportAs->setObjectName(QStringLiteral("exportAs"));
     exportAs->setShortcut(QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_E));
     QAction *importFrom = file->addAction(tr("Import Annotation &From..."), this, [this] {
-        const QString path = QFileDialog::getOpenFileName(this, tr("Import Annotation (ELAN, CSV, Label Studio)"), m_dataset.root,
+        const QString path = QFileDialog::getOpenFileName(this, tr("Import Annotation (ELAN, CSV, Label Studio)"), m_session->dataset().root,
                                                           tr("Annotation files (*.eaf *.csv *.json);;") + tr(kTrackFilters));
         if (path.isEmpty())
             return;
@@ -67,7 +67,7 @@ void MainWindow::createExchangeActions(QMenu *file)
     importFrom->setShortcut(QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_I));
     file->addSeparator();
     QAction *compare = file->addAction(tr("&Compare with Annotations..."), this, [this] {
-        const QString dir = QFileDialog::getExistingDirectory(this, tr("Another Annotator's Folder (label files or annotations/)"), m_dataset.root);
+        const QString dir = QFileDialog::getExistingDirectory(this, tr("Another Annotator's Folder (label files or annotations/)"), m_session->dataset().root);
         if (!dir.isEmpty())
             loadComparison(dir);
     });
@@ -80,21 +80,21 @@ StreamTracks MainWindow::currentStreamTracks() const
 {
     StreamTracks tracks;
     const AnnotationEditor *e = currentEditor();
-    const StreamRef ref = m_dataset.find(m_stream);
+    const StreamRef ref = m_session->dataset().find(m_stream);
     if (!e || !ref.isValid())
         return tracks;
     // What the window shows, unsaved edits included.
-    tracks.classTiers.push_back(trackFromLabels(QStringLiteral("ground truth"), e->document().labels(), m_dataset.vocabulary));
-    const auto overlay = m_overlays.constFind(m_stream);
-    if (overlay != m_overlays.constEnd()) {
-        tracks.classTiers.push_back(trackFromLabels(QStringLiteral("prediction"), overlay->prediction, m_dataset.vocabulary));
+    tracks.classTiers.push_back(trackFromLabels(QStringLiteral("ground truth"), e->document().labels(), m_session->dataset().vocabulary));
+    const auto overlay = m_session->overlays().constFind(m_stream);
+    if (overlay != m_session->overlays().constEnd()) {
+        tracks.classTiers.push_back(trackFromLabels(QStringLiteral("prediction"), overlay->prediction, m_session->dataset().vocabulary));
         if (!overlay->suggestions.empty())
-            tracks.noteTiers.push_back(suggestionTrack(overlay->suggestions, m_dataset.vocabulary));
+            tracks.noteTiers.push_back(suggestionTrack(overlay->suggestions, m_session->dataset().vocabulary));
     }
     const int frames = e->document().frameCount;
-    if (auto truth = truthMistakes(m_dataset, ref.demo); truth && !truth->empty())
-        tracks.noteTiers.push_back(mistakeTrack(QStringLiteral("mistakes"), *truth, m_dataset.stream(ref).frameOffset, frames));
-    if (const auto found = m_mistakes.constFind(m_stream); found != m_mistakes.constEnd() && !found->empty())
+    if (auto truth = truthMistakes(m_session->dataset(), ref.demo); truth && !truth->empty())
+        tracks.noteTiers.push_back(mistakeTrack(QStringLiteral("mistakes"), *truth, m_session->dataset().stream(ref).frameOffset, frames));
+    if (const auto found = m_session->mistakes().constFind(m_stream); found != m_session->mistakes().constEnd() && !found->empty())
         tracks.noteTiers.push_back(mistakeTrack(QStringLiteral("mistakes detected"), *found, 0, frames));
     return tracks;
 }
@@ -106,7 +106,7 @@ bool MainWindow::exportAnnotation(const QString &path, QString *error)
             *error = message;
         return false;
     };
-    const StreamRef ref = m_dataset.find(m_stream);
+    const StreamRef ref = m_session->dataset().find(m_stream);
     if (!currentEditor() || !ref.isValid())
         return fail(tr("Open a stream first."));
     const std::optional<TrackFormat> format = trackFormatOfFile(path);
@@ -115,7 +115,7 @@ bool MainWindow::exportAnnotation(const QString &path, QString *error)
     TrackFileOptions options;
     options.author = currentEditor()->author();
     options.date = QDateTime::currentDateTimeUtc();
-    if (auto written = writeFileAtomically(path, formatStreamTracks(m_dataset, ref, currentStreamTracks(), *format, path, options)); !written)
+    if (auto written = writeFileAtomically(path, formatStreamTracks(m_session->dataset(), ref, currentStreamTracks(), *format, path, options)); !written)
         return fail(written.error());
     m_status->setText(tr("Exported %1").arg(QDir::toNativeSeparators(path)));
     return true;
@@ -129,7 +129,7 @@ bool MainWindow::importAnnotation(const QString &path, const QString &tier, QStr
         return false;
     };
     AnnotationEditor *e = currentEditor();
-    const StreamRef ref = m_dataset.find(m_stream);
+    const StreamRef ref = m_session->dataset().find(m_stream);
     if (!e || !ref.isValid())
         return fail(tr("Open a stream first."));
     const std::optional<TrackFormat> format = trackFormatOfFile(path);
@@ -137,15 +137,15 @@ bool MainWindow::importAnnotation(const QString &path, const QString &tier, QStr
         return fail(tr("%1: unknown format; the file name must end in .eaf (ELAN), .csv or .json (Label Studio)").arg(path));
     TrackReadOptions read;
     read.tier = tier;
-    read.choice.media = {QFileInfo(m_dataset.stream(ref).video).fileName(), m_stream};
-    auto track = readTrackFile(path, *format, m_dataset.stream(ref).fps, read);
+    read.choice.media = {QFileInfo(m_session->dataset().stream(ref).video).fileName(), m_stream};
+    auto track = readTrackFile(path, *format, m_session->dataset().stream(ref).fps, read);
     if (!track)
         return fail(track.error());
     TrackImportOptions options;
     options.author = e->author();
     options.time = QDateTime::currentDateTimeUtc();
     TrackImportReport report;
-    auto doc = documentFromTrack(*track, path, m_stream, e->document().frameCount, m_dataset.vocabulary, options, &report);
+    auto doc = documentFromTrack(*track, path, m_stream, e->document().frameCount, m_session->dataset().vocabulary, options, &report);
     if (!doc)
         return fail(doc.error());
     doc->mistakes = e->document().mistakes; // confirmed in review: not part of a label track
@@ -199,7 +199,7 @@ const MainWindow::Comparison &MainWindow::comparisonOfCurrentStream() const
     const auto file = m_comparisonFiles.find(m_stream);
     if (!e || file == m_comparisonFiles.end())
         return c;
-    auto labels = readAgreementLabels(file->second, m_dataset.vocabulary);
+    auto labels = readAgreementLabels(file->second, m_session->dataset().vocabulary);
     if (!labels) {
         c.summary = tr("<p><b>Comparison</b>: %1</p>").arg(labels.error().toHtmlEscaped());
         return c;
@@ -233,7 +233,7 @@ const MainWindow::Comparison &MainWindow::comparisonOfCurrentStream() const
                         .arg(folderName).arg(unlabelled);
         return c;
     }
-    AgreementCounter counter(m_dataset.vocabulary.size(), m_dataset.vocabulary.backgroundMask());
+    AgreementCounter counter(m_session->dataset().vocabulary.size(), m_session->dataset().vocabulary.backgroundMask());
     if (auto added = counter.add(*labels, mine, m_stream); !added) {
         c.summary = tr("<p><b>Comparison</b>: %1</p>").arg(added.error().toHtmlEscaped());
         return c;

@@ -32,20 +32,7 @@ namespace xtas {
 
 namespace {
 
-QString mistakeTypeText(const QString &type)
-{
-    if (type == mistaketype::skippedStep)
-        return MainWindow::tr("skipped step");
-    if (type == mistaketype::repeatedAction)
-        return MainWindow::tr("repeated");
-    if (type == mistaketype::outOfOrder)
-        return MainWindow::tr("out of order");
-    if (type == mistaketype::unusualDuration)
-        return MainWindow::tr("unusual duration");
-    if (type == mistaketype::unexpectedAction)
-        return MainWindow::tr("unexpected");
-    return type;
-}
+QString mistakeTypeText(const QString &type) { return WorkbenchSession::mistakeTypeText(type); }
 
 // The Spans track of mistakes (stream frames); with `upTo` >= 0 only those raised by then.
 TimelineTrack mistakesTrack(const std::vector<Mistake> &mistakes, int offset, int length, int upTo)
@@ -78,12 +65,7 @@ TimelineTrack mistakesTrack(const std::vector<Mistake> &mistakes, int offset, in
 
 void MainWindow::createIntentActions()
 {
-    QMenu *model = nullptr; // the Model menu: the one holding the settings action
-    for (QAction *a : menuBar()->actions())
-        if (a->menu() && a->menu()->actions().contains(action(QStringLiteral("settings"))))
-            model = a->menu();
-    if (!model)
-        model = menuBar()->addMenu(tr("&Model"));
+    QMenu *model = m_modelMenu;
     QAction *before = action(QStringLiteral("showJobs"));
     const auto add = [&](const QString &text, const QString &name, std::function<void()> slot) {
         auto *a = new QAction(text, this);
@@ -98,12 +80,12 @@ void MainWindow::createIntentActions()
             QMessageBox::warning(this, tr("Cannot learn the task model"), error);
     });
     add(tr("Choose &Task Model..."), QStringLiteral("chooseTask"), [this] {
-        const QString file = QFileDialog::getOpenFileName(this, tr("Task Model"), m_dataset.root, tr("Task models (*.json)"));
+        const QString file = QFileDialog::getOpenFileName(this, tr("Task Model"), m_session->dataset().root, tr("Task models (*.json)"));
         if (!file.isEmpty())
             setTaskModel(file);
     });
     add(tr("Load &Mistakes..."), QStringLiteral("loadMistakes"), [this] {
-        const QString dir = QFileDialog::getExistingDirectory(this, tr("Mistakes folder (xtas mistakes --out)"), m_dataset.root);
+        const QString dir = QFileDialog::getExistingDirectory(this, tr("Mistakes folder (xtas mistakes --out)"), m_session->dataset().root);
         if (!dir.isEmpty())
             loadMistakes(dir);
     });
@@ -117,14 +99,13 @@ void MainWindow::createIntentActions()
     // The Now / Next side tab (the Live button is on the transport row).
     m_nowNext = new NowNextPanel;
     m_nowNext->setObjectName(QStringLiteral("nowNext"));
-    if (auto *side = findChild<QTabWidget *>(QStringLiteral("sideTabs")))
-        side->addTab(m_nowNext, tr("Now / Next"));
+    m_sideTabs->addTab(m_nowNext, tr("Now / Next"));
 }
 
 bool MainWindow::setTaskModel(const QString &path, QString *error, bool quiet)
 {
     auto task = TaskModel::read(path);
-    QString problem = task ? task->vocabularyMismatch(m_dataset.vocabulary, path) : task.error();
+    QString problem = task ? task->vocabularyMismatch(m_session->dataset().vocabulary, path) : task.error();
     if (!problem.isEmpty()) {
         if (error)
             *error = problem;
@@ -137,7 +118,7 @@ bool MainWindow::setTaskModel(const QString &path, QString *error, bool quiet)
     m_traces.clear(); // computed with the old task model
     m_status->setText(tr("Task model %1: %2 steps from %3 correct demonstrations").arg(QDir::toNativeSeparators(path)).arg(m_task->stepCount()).arg(m_task->demonstrations));
     // Mistakes of the streams that already have predictions.
-    detectStreamMistakes(m_overlays.keys());
+    detectStreamMistakes(m_session->overlays().keys());
     rebuildTracks();
     updatePosition();
     return true;
@@ -146,18 +127,18 @@ bool MainWindow::setTaskModel(const QString &path, QString *error, bool quiet)
 bool MainWindow::learnTaskModel(QString *error)
 {
     QStringList splits;
-    for (const QString &s : m_dataset.splitNames())
+    for (const QString &s : m_session->dataset().splitNames())
         if (s == QLatin1String("train") || s.endsWith(QLatin1String("_train")))
             splits << s;
     if (splits.isEmpty())
-        splits = m_dataset.splitNames();
-    auto task = xtas::learnTaskModel(m_dataset, splits);
+        splits = m_session->dataset().splitNames();
+    auto task = xtas::learnTaskModel(m_session->dataset(), splits);
     if (!task) {
         if (error)
             *error = task.error();
         return false;
     }
-    const QString path = QDir(m_dataset.root).filePath(QStringLiteral("TASK.json"));
+    const QString path = QDir(m_session->dataset().root).filePath(QStringLiteral("TASK.json"));
     if (QFileInfo::exists(path) &&
         m_prompt(tr("Learn Task Model"), tr("Replace %1?").arg(QDir::toNativeSeparators(path)), QMessageBox::Yes | QMessageBox::No) != QMessageBox::Yes)
         return true;
@@ -173,21 +154,23 @@ void MainWindow::detectStreamMistakes(const QStringList &streams)
 {
     if (!m_task)
         return;
+    QHash<QString, std::vector<Mistake>> detected;
     for (const QString &stream : streams) {
-        const auto overlay = m_overlays.constFind(stream);
-        const StreamRef ref = m_dataset.find(stream);
-        if (overlay == m_overlays.constEnd() || !ref.isValid())
+        const auto overlay = m_session->overlays().constFind(stream);
+        const StreamRef ref = m_session->dataset().find(stream);
+        if (overlay == m_session->overlays().constEnd() || !ref.isValid())
             continue;
-        m_mistakes.insert(stream, detectMistakesInOverlay(*m_task, m_dataset.vocabulary, *overlay, m_dataset.stream(ref).fps.value()));
+        detected.insert(stream, detectMistakesInOverlay(*m_task, m_session->dataset().vocabulary, *overlay, m_session->dataset().stream(ref).fps.value()));
     }
+    m_session->setMistakes(detected);
 }
 
 bool MainWindow::loadMistakes(const QString &folder, QString *error, bool quiet)
 {
     QHash<QString, std::vector<Mistake>> loaded;
     QStringList problems;
-    for (const StreamRef &ref : m_dataset.allStreams()) {
-        const QString file = QDir(folder).filePath(m_dataset.stream(ref).name + QStringLiteral(".mistakes.json"));
+    for (const StreamRef &ref : m_session->dataset().allStreams()) {
+        const QString file = QDir(folder).filePath(m_session->dataset().stream(ref).name + QStringLiteral(".mistakes.json"));
         if (!QFileInfo::exists(file))
             continue;
         QString scope;
@@ -197,7 +180,7 @@ bool MainWindow::loadMistakes(const QString &folder, QString *error, bool quiet)
         else if (scope != QLatin1String("stream"))
             problems << tr("%1: its frames are not the stream's (\"frames\" must be \"stream\")").arg(QDir::toNativeSeparators(file));
         else
-            loaded.insert(m_dataset.stream(ref).name, *m);
+            loaded.insert(m_session->dataset().stream(ref).name, *m);
     }
     if (loaded.isEmpty() && problems.isEmpty())
         problems << tr("%1: no <stream>.mistakes.json of this dataset's streams").arg(QDir::toNativeSeparators(folder));
@@ -207,8 +190,7 @@ bool MainWindow::loadMistakes(const QString &folder, QString *error, bool quiet)
         if (!quiet)
             QMessageBox::warning(this, tr("Some mistakes were not loaded"), problems.mid(0, 8).join(QLatin1Char('\n')));
     }
-    for (auto it = loaded.begin(); it != loaded.end(); ++it)
-        m_mistakes.insert(it.key(), it.value());
+    m_session->setMistakes(loaded);
     rebuildTracks();
     updatePosition();
     if (!loaded.isEmpty())
@@ -224,14 +206,14 @@ const StreamTrace *MainWindow::liveTrace(const QString &stream) const
 
 void MainWindow::appendIntentTracks(std::vector<TimelineTrack> &tracks) const
 {
-    const StreamRef ref = m_dataset.find(m_stream);
+    const StreamRef ref = m_session->dataset().find(m_stream);
     if (!ref.isValid())
         return;
-    const int offset = m_dataset.stream(ref).frameOffset;
+    const int offset = m_session->dataset().stream(ref).frameOffset;
     if (!m_live) {
-        const auto it = m_mistakes.constFind(m_stream);
-        if (it != m_mistakes.constEnd())
-            tracks.push_back(mistakesTrack(*it, offset, std::max(0, m_dataset.stream(ref).frames), -1));
+        const auto it = m_session->mistakes().constFind(m_stream);
+        if (it != m_session->mistakes().constEnd())
+            tracks.push_back(mistakesTrack(*it, offset, std::max(0, m_session->dataset().stream(ref).frames), -1));
         return;
     }
     const StreamTrace *trace = liveTrace(m_stream);
@@ -261,12 +243,12 @@ void MainWindow::appendIntentTracks(std::vector<TimelineTrack> &tracks) const
 
 void MainWindow::updateLiveView()
 {
-    const StreamRef ref = m_dataset.find(m_stream);
+    const StreamRef ref = m_session->dataset().find(m_stream);
     const StreamTrace *trace = liveTrace(m_stream);
     if (!ref.isValid() || !trace)
         return;
     m_timeline->setTracks(buildTracks());
-    m_nowNext->showFrame(m_playhead - m_dataset.stream(ref).frameOffset);
+    m_nowNext->showFrame(m_playhead - m_session->dataset().stream(ref).frameOffset);
 }
 
 bool MainWindow::startLive(QString *error)
@@ -277,10 +259,10 @@ bool MainWindow::startLive(QString *error)
         auto bundle = ModelBundle::read(folder);
         return bundle && bundle->config.causal;
     };
-    if (!m_bundle.isEmpty() && causal(m_bundle)) {
-        live = m_bundle;
+    if (!m_session->bundle().isEmpty() && causal(m_session->bundle())) {
+        live = m_session->bundle();
     } else {
-        const QDir models(QDir(m_dataset.root).filePath(QStringLiteral("models")));
+        const QDir models(QDir(m_session->dataset().root).filePath(QStringLiteral("models")));
         for (const QString &name : models.entryList(QDir::Dirs | QDir::NoDotAndDotDot, QDir::Name))
             if (live.isEmpty() && causal(models.filePath(name)))
                 live = models.filePath(name);
@@ -291,7 +273,7 @@ bool MainWindow::startLive(QString *error)
     else if (live.isEmpty())
         why = tr("Live mode needs a causal model: %1 is not causal (its output at a frame uses later frames, so it cannot show what "
                  "was known at the playhead) and the dataset's models/ holds none. Train one with `xtas train --causal`.")
-                  .arg(m_bundle.isEmpty() ? tr("no bundle is chosen, and it") : QDir::toNativeSeparators(m_bundle));
+                  .arg(m_session->bundle().isEmpty() ? tr("no bundle is chosen, and it") : QDir::toNativeSeparators(m_session->bundle()));
     if (!why.isEmpty()) {
         if (error)
             *error = why;
@@ -329,19 +311,18 @@ Job *MainWindow::setLive(bool on)
     if (!on) {
         // The ground truth and the offline tracks come back.
         m_timeline->setMessage(QString());
-        const StreamRef ref = m_dataset.find(m_stream);
+        const StreamRef ref = m_session->dataset().find(m_stream);
         if (AnnotationEditor *e = currentEditor(); e && ref.isValid()) {
-            m_timeline->setGroundTruth(e->model(), m_dataset.stream(ref).frameOffset,
-                                       m_dataset.stream(ref).view.isEmpty() ? tr("Ground truth") : tr("Ground truth (%1)").arg(m_dataset.stream(ref).view));
+            m_timeline->setGroundTruth(e->model(), m_session->dataset().stream(ref).frameOffset,
+                                       m_session->dataset().stream(ref).view.isEmpty() ? tr("Ground truth") : tr("Ground truth (%1)").arg(m_session->dataset().stream(ref).view));
             m_inspector->setModel(e->model());
         }
-        m_nowNext->setTrace(nullptr, nullptr, m_dataset.vocabulary, Rational(), tr("Turn on Live (Ctrl+L) to see the intention as it happens."));
+        m_nowNext->setTrace(nullptr, nullptr, m_session->dataset().vocabulary, Rational(), tr("Turn on Live (Ctrl+L) to see the intention as it happens."));
         rebuildTracks();
         updatePosition();
         return nullptr;
     }
-    if (auto *side = findChild<QTabWidget *>(QStringLiteral("sideTabs")))
-        side->setCurrentWidget(m_nowNext);
+    m_sideTabs->setCurrentWidget(m_nowNext);
     return showLiveStream();
 }
 
@@ -351,20 +332,20 @@ Job *MainWindow::showLiveStream()
     m_timeline->setGroundTruth(nullptr, 0, QString());
     m_timeline->setMessage(tr("Live: the ground truth and everything after the playhead are hidden (Ctrl+L ends Live)"));
     m_inspector->setModel(nullptr);
-    const StreamRef ref = m_dataset.find(m_stream);
+    const StreamRef ref = m_session->dataset().find(m_stream);
     if (!ref.isValid())
         return nullptr;
     if (const auto trace = m_traces.value(m_stream)) {
-        m_nowNext->setTrace(trace, m_task, m_dataset.vocabulary, m_dataset.stream(ref).fps);
+        m_nowNext->setTrace(trace, m_task, m_session->dataset().vocabulary, m_session->dataset().stream(ref).fps);
         rebuildTracks();
         updatePosition();
         return nullptr;
     }
-    m_nowNext->setTrace(nullptr, nullptr, m_dataset.vocabulary, Rational(), tr("Computing the live view of %1...").arg(m_stream));
+    m_nowNext->setTrace(nullptr, nullptr, m_session->dataset().vocabulary, Rational(), tr("Computing the live view of %1...").arg(m_stream));
     rebuildTracks();
     auto result = std::make_shared<StreamTrace>();
     auto *job = new ThreadJob(tr("Live view of %1").arg(m_stream),
-                              [dataset = m_dataset, bundle = m_tracesBundle, task = m_task, stream = m_stream, result](const JobContext &context) -> QString {
+                              [dataset = m_session->dataset(), bundle = m_tracesBundle, task = m_task, stream = m_stream, result](const JobContext &context) -> QString {
         context.progress(-1, QCoreApplication::translate("xtas::MainWindow", "running %1 frame by frame").arg(stream));
         auto trace = liveStreamTrace(dataset, bundle, *task, stream);
         if (!trace)
@@ -373,15 +354,15 @@ Job *MainWindow::showLiveStream()
         return QString();
     });
     // The trace belongs to the dataset, bundle and task model it was computed with.
-    connect(job, &Job::finished, this, [this, result, root = m_dataset.root, bundle = m_tracesBundle, task = m_task](bool ok) {
-        if (!ok || root != m_dataset.root || bundle != m_tracesBundle || task != m_task)
+    connect(job, &Job::finished, this, [this, result, root = m_session->dataset().root, bundle = m_tracesBundle, task = m_task](bool ok) {
+        if (!ok || root != m_session->dataset().root || bundle != m_tracesBundle || task != m_task)
             return;
         const QString stream = result->stream;
         m_traces.insert(stream, std::shared_ptr<const StreamTrace>(result));
         if (m_live && stream == m_stream)
             showLiveStream();
     });
-    m_jobs->enqueue(job);
+    m_session->jobs()->enqueue(job);
     return job;
 }
 
@@ -392,7 +373,7 @@ bool MainWindow::setLiveNow(bool on, QString *error)
             return false;
     }
     if (on && !m_traces.contains(m_stream)) {
-        auto trace = liveStreamTrace(m_dataset, m_tracesBundle, *m_task, m_stream);
+        auto trace = liveStreamTrace(m_session->dataset(), m_tracesBundle, *m_task, m_stream);
         if (!trace) {
             if (error)
                 *error = trace.error();
@@ -403,55 +384,15 @@ bool MainWindow::setLiveNow(bool on, QString *error)
     return setLive(on) == nullptr && m_live == on;
 }
 
-bool MainWindow::confirmMistake(int index, std::optional<std::pair<int, int>> span)
-{
-    if (index < 0 || index >= int(m_review.items().size()) || m_review.items()[std::size_t(index)].kind != ReviewKind::Mistake)
-        return false;
-    const ReviewItem item = m_review.items()[std::size_t(index)];
-    if (item.decision == ReviewDecision::Accepted || item.decision == ReviewDecision::Edited) {
-        m_status->setText(tr("This mistake is confirmed already (Undo takes it back)."));
-        return false;
-    }
-    Expected<AnnotationEditor *> editor = editorFor(item.stream);
-    if (!editor) {
-        m_status->setText(editor.error());
-        return false;
-    }
-    AnnotationDocument next = (*editor)->document();
-    AnnotatedMistake m;
-    m.type = item.mistake.type;
-    m.step = item.mistake.step;
-    m.start = std::clamp(span ? span->first : item.mistake.start, 0, std::max(0, next.frameCount - 1));
-    m.end = std::clamp(span ? span->second : item.mistake.end, m.start + 1, std::max(1, next.frameCount));
-    m.reason = item.mistake.reason;
-    m.author = (*editor)->author();
-    m.time = QDateTime::currentDateTimeUtc();
-    next.mistakes.push_back(m);
-    const ReviewDecision decision = span ? ReviewDecision::Edited : ReviewDecision::Accepted;
-    const QString key = item.key();
-    reportEdit((*editor)->pushStep(std::move(next), tr("Confirm %1 at frames %2-%3").arg(mistakeTypeText(m.type)).arg(m.start).arg(m.end - 1),
-                                   [this, key, decision](bool done) { setReviewDecision(key, done ? decision : ReviewDecision::Pending, -1); }));
-    const int pending = m_reviewPanel->nextPending();
-    if (pending >= 0)
-        selectReviewItem(pending);
-    return true;
-}
-
-bool MainWindow::dismissMistake(int index)
-{
-    if (index < 0 || index >= int(m_review.items().size()) || m_review.items()[std::size_t(index)].kind != ReviewKind::Mistake)
-        return false;
-    const ReviewItem &item = m_review.items()[std::size_t(index)];
-    return pushReviewStep(index, std::nullopt, Provenance::Human, ReviewDecision::Rejected,
-                          tr("Dismiss %1 at frames %2-%3").arg(mistakeTypeText(item.mistake.type)).arg(item.mistake.start).arg(item.mistake.end - 1));
-}
+bool MainWindow::confirmMistake(int index, std::optional<std::pair<int, int>> span) { return reviewDone(m_session->confirmMistake(index, span)); }
+bool MainWindow::dismissMistake(int index) { return reviewDone(m_session->dismissMistake(index)); }
 
 void MainWindow::editMistakeSpan(int index)
 {
-    if (index < 0 || index >= int(m_review.items().size()))
+    if (index < 0 || index >= int(m_session->review().items().size()))
         return;
-    const ReviewItem item = m_review.items()[std::size_t(index)];
-    const AnnotationEditor *e = m_workspace->openEditor(item.stream);
+    const ReviewItem item = m_session->review().items()[std::size_t(index)];
+    const AnnotationEditor *e = m_session->workspace()->openEditor(item.stream);
     const int frames = e ? e->document().frameCount : std::max(item.mistake.end, 1);
     QDialog dialog(this);
     dialog.setWindowTitle(tr("Mistake span"));
@@ -469,8 +410,8 @@ void MainWindow::editMistakeSpan(int index)
     connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
     connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
     // The dialog runs an event loop: the queue may be rebuilt meanwhile, so find the item again.
-    if (dialog.exec() == QDialog::Accepted && to->value() > from->value() && m_review.indexOf(item.key()) >= 0)
-        confirmMistake(m_review.indexOf(item.key()), std::make_pair(from->value(), to->value()));
+    if (dialog.exec() == QDialog::Accepted && to->value() > from->value() && m_session->review().indexOf(item.key()) >= 0)
+        confirmMistake(m_session->review().indexOf(item.key()), std::make_pair(from->value(), to->value()));
 }
 
 } // namespace xtas

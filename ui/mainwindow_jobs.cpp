@@ -42,23 +42,24 @@ QString MainWindow::xtasProgram()
 void MainWindow::createModelActions()
 {
     // The jobs live in the side tabs beside the inspector and the review queue.
-    m_jobsPanel = new JobsPanel(m_jobs);
-    auto *side = findChild<QTabWidget *>(QStringLiteral("sideTabs"));
+    m_jobsPanel = new JobsPanel(m_session->jobs());
+    QTabWidget *side = m_sideTabs;
     const int jobsTab = side->addTab(m_jobsPanel, tr("Jobs"));
     const auto updateJobsTab = [this, side, jobsTab] {
-        const int running = int(m_jobs->unfinished().size());
+        const int running = int(m_session->jobs()->unfinished().size());
         side->setTabText(jobsTab, running > 0 ? tr("Jobs (%1)").arg(running) : tr("Jobs"));
     };
 
-    QMenu *model = menuBar()->addMenu(tr("&Model"));
-    menuBar()->insertMenu(menuBar()->actions().value(menuBar()->actions().size() - 2), model); // before View/Help
+    QMenu *model = new QMenu(tr("&Model"), this);
+    menuBar()->insertMenu(m_viewMenu->menuAction(), model);
+    m_modelMenu = model;
     const auto named = [](QAction *a, const QString &name) {
         a->setObjectName(name);
         return a;
     };
     named(model->addAction(tr("&Choose Model Bundle..."), this, [this] {
         const QString dir = QFileDialog::getExistingDirectory(this, tr("Model Bundle (model.json + model.pt)"),
-                                                              m_bundle.isEmpty() ? m_dataset.root : m_bundle);
+                                                              m_session->bundle().isEmpty() ? m_session->dataset().root : m_session->bundle());
         if (!dir.isEmpty())
             setModelBundle(dir);
     }), QStringLiteral("chooseModel"));
@@ -83,8 +84,8 @@ void MainWindow::createModelActions()
             settingsKeys << k;
     named(model->addAction(tr("&Settings..."), this, &MainWindow::openSettingsDialog), QStringLiteral("settings"))->setShortcuts(settingsKeys);
 
-    connect(m_jobs, &JobQueue::jobAdded, this, updateJobsTab);
-    connect(m_jobs, &JobQueue::jobFinished, this, [this, updateJobsTab](Job *job, bool ok) {
+    connect(m_session->jobs(), &JobQueue::jobAdded, this, updateJobsTab);
+    connect(m_session->jobs(), &JobQueue::jobFinished, this, [this, updateJobsTab](Job *job, bool ok) {
         updateJobsTab();
         if (!ok && job->state() == Job::State::Failed)
             m_status->setText(tr("%1 failed: %2").arg(job->title(), job->error()));
@@ -96,7 +97,7 @@ void MainWindow::createModelActions()
 void MainWindow::applySettings(const WorkbenchSettings &settings)
 {
     m_settings = settings;
-    m_workspace->setAuthor(settings.author());
+    m_session->workspace()->setAuthor(settings.author());
     rebuildRecentMenu();
     if (settings.autosaveSeconds > 0) {
         setAutosaveInterval(settings.autosaveSeconds * 1000);
@@ -119,71 +120,58 @@ void MainWindow::openSettingsDialog()
         m_status->setText(tr("The language changes when the workbench is started again."));
 }
 
-namespace {
-
-bool bundleIsCalibrated(const QString &bundle)
-{
-    QFile f(QDir(bundle).filePath(QStringLiteral("model.json")));
-    return f.open(QIODevice::ReadOnly) && QJsonDocument::fromJson(f.read(16 << 20)).object().value(QStringLiteral("calibration")).isObject();
-}
-
-} // namespace
-
 void MainWindow::setModelBundle(const QString &folder)
 {
-    if (!QFileInfo::exists(QDir(folder).filePath(QStringLiteral("model.json")))) {
-        m_status->setText(tr("%1 is not a model bundle (no model.json)").arg(QDir::toNativeSeparators(folder)));
+    if (auto ok = m_session->setBundle(folder); !ok) {
+        m_status->setText(ok.error());
         return;
     }
-    m_bundle = QDir::cleanPath(folder);
-    m_settings.modelBundle = m_bundle;
-    showActiveModel();
-    m_status->setText(m_bundleCalibrated ? tr("Model: %1").arg(QDir::toNativeSeparators(m_bundle))
-                                         : tr("Model: %1 (not calibrated: no prediction sets or set sizes; calibrate it with xtas calibrate, "
-                                              "or choose a calibration split when fine-tuning)")
-                                               .arg(QDir::toNativeSeparators(m_bundle)));
-    updateActions();
+    m_settings.modelBundle = m_session->bundle();
+    const QString bundle = QDir::toNativeSeparators(m_session->bundle());
+    m_status->setText(m_session->bundleIsCalibrated() ? tr("Model: %1").arg(bundle)
+                                                      : tr("Model: %1 (not calibrated: no prediction sets or set sizes; calibrate it with xtas calibrate, "
+                                                           "or choose a calibration split when fine-tuning)").arg(bundle));
 }
 
 void MainWindow::showActiveModel()
 {
-    m_bundleCalibrated = !m_bundle.isEmpty() && bundleIsCalibrated(m_bundle);
-    m_reviewPanel->setSetSafeAvailable(m_bundleCalibrated);
-    if (m_bundle.isEmpty()) {
+    const QString bundle = m_session->bundle();
+    m_reviewPanel->setSetSafeAvailable(m_session->bundleIsCalibrated());
+    if (bundle.isEmpty()) {
         m_modelLabel->setText(tr("No model"));
         m_modelLabel->setToolTip(tr("Choose a model bundle in the Model menu"));
         return;
     }
-    m_modelLabel->setText(m_bundleCalibrated ? tr("Model: %1").arg(QFileInfo(m_bundle).fileName())
-                                             : tr("Model: %1 (not calibrated)").arg(QFileInfo(m_bundle).fileName()));
-    m_modelLabel->setToolTip(QDir::toNativeSeparators(m_bundle));
+    m_modelLabel->setText(m_session->bundleIsCalibrated() ? tr("Model: %1").arg(QFileInfo(bundle).fileName())
+                                                          : tr("Model: %1 (not calibrated)").arg(QFileInfo(bundle).fileName()));
+    m_modelLabel->setToolTip(QDir::toNativeSeparators(bundle));
 }
 
 QStringList MainWindow::currentDemonstrationStreams() const
 {
     QStringList out;
     if (m_demo >= 0)
-        for (const StreamInfo &s : m_dataset.demonstrations[std::size_t(m_demo)].streams)
+        for (const StreamInfo &s : m_session->dataset().demonstrations[std::size_t(m_demo)].streams)
             out << s.name;
     return out;
 }
 
 Job *MainWindow::runInference(const QStringList &streams)
 {
-    if (m_bundle.isEmpty()) {
+    if (m_session->bundle().isEmpty()) {
         m_status->setText(tr("Choose a model bundle first (Model > Choose Model Bundle)"));
         return nullptr;
     }
     QStringList valid;
     for (const QString &s : streams)
-        if (m_dataset.find(s).isValid())
+        if (m_session->dataset().find(s).isValid())
             valid << s;
     if (valid.isEmpty())
         return nullptr;
     auto results = std::make_shared<std::vector<StreamOverlay>>();
     const QString title = valid.size() == 1 ? tr("Inference on %1").arg(valid.front()) : tr("Inference on %n streams", nullptr, int(valid.size()));
     auto *job = new ThreadJob(title, {});
-    job->setWork([dataset = m_dataset, bundle = m_bundle, valid, threads = m_settings.threads, results, cancel = job->cancelFlag()](const JobContext &context) {
+    job->setWork([dataset = m_session->dataset(), bundle = m_session->bundle(), valid, threads = m_settings.threads, results, cancel = job->cancelFlag()](const JobContext &context) {
         auto done = predictOverlays(dataset, bundle, valid, threads, cancel.get(), [&context](int i, int total, const QString &stream) {
             context.progress(double(i) / total, QCoreApplication::translate("xtas::MainWindow", "%1 (%2 of %3)").arg(stream).arg(i + 1).arg(total));
         });
@@ -193,41 +181,32 @@ Job *MainWindow::runInference(const QStringList &streams)
         return QString();
     });
     // Results belong to the dataset they were computed on: dropped if another one is open now.
-    connect(job, &Job::finished, this, [this, results, job, root = m_dataset.root](bool ok) {
-        if (root != m_dataset.root)
+    connect(job, &Job::finished, this, [this, results, job, generation = m_session->generation()](bool ok) {
+        if (generation != m_session->generation())
             return;
-        // Whatever finished before a cancel is kept.
+        // Whatever finished before a cancel is kept, also on disk for the next session.
         QStringList streams;
-        for (StreamOverlay &o : *results) {
-            o.attachSuggestions(m_suggestions.value(o.stream));
+        for (const StreamOverlay &o : *results)
             streams << o.stream;
-            m_overlays.insert(o.stream, std::move(o));
-        }
+        m_session->setOverlays(std::move(*results), m_recordSession);
         detectStreamMistakes(streams);
-        rebuildTracks();
-        updatePosition();
         if (ok)
-            m_status->setText(tr("%1: done (%2)").arg(job->title(), QFileInfo(m_bundle).fileName()));
+            m_status->setText(tr("%1: done (%2)").arg(job->title(), QFileInfo(m_session->bundle()).fileName()));
     });
-    m_jobs->enqueue(job);
+    m_session->jobs()->enqueue(job);
     return job;
 }
 
 bool MainWindow::runInferenceNow(const QStringList &streams, QString *error)
 {
-    auto results = predictOverlays(m_dataset, m_bundle, streams, m_settings.threads, nullptr, {});
+    auto results = predictOverlays(m_session->dataset(), m_session->bundle(), streams, m_settings.threads, nullptr, {});
     if (!results) {
         if (error)
             *error = results.error();
         return false;
     }
-    for (StreamOverlay &o : *results) {
-        o.attachSuggestions(m_suggestions.value(o.stream));
-        m_overlays.insert(o.stream, std::move(o));
-    }
+    m_session->setOverlays(std::move(*results), m_recordSession);
     detectStreamMistakes(streams);
-    rebuildTracks();
-    updatePosition();
     return true;
 }
 
@@ -266,24 +245,24 @@ Job *MainWindow::startTraining(const QStringList &arguments, const QString &outB
                                      : tr("%1 is trained, but its calibration failed (see the Jobs panel): it has no prediction sets. "
                                           "Use it for inference now?").arg(QDir::toNativeSeparators(bundle)));
         });
-        m_jobs->enqueue(cal);
+        m_session->jobs()->enqueue(cal);
     });
-    m_jobs->enqueue(job);
+    m_session->jobs()->enqueue(job);
     return job;
 }
 
 void MainWindow::openFineTuneDialog()
 {
-    if (m_dataset.root.isEmpty())
+    if (m_session->dataset().root.isEmpty())
         return;
-    FineTuneDialog dialog(m_dataset, m_bundle, m_settings.threads, this);
+    FineTuneDialog dialog(m_session->dataset(), m_session->bundle(), m_settings.threads, this);
     if (dialog.exec() == QDialog::Accepted)
         startTraining(dialog.arguments(), dialog.outputBundle(), dialog.calibrationArguments());
 }
 
 void MainWindow::openExtractDialog()
 {
-    if (m_dataset.root.isEmpty())
+    if (m_session->dataset().root.isEmpty())
         return;
     const QString backbone = QFileDialog::getOpenFileName(this, tr("X3D-M Backbone (TorchScript, see README: tools/export_x3d.py)"),
                                                           m_settings.backbone, tr("TorchScript (*.pt)"));
@@ -295,48 +274,46 @@ void MainWindow::openExtractDialog()
 Job *MainWindow::startFeatureExtraction(const QString &backbone)
 {
     m_settings.backbone = backbone;
-    QStringList args{QStringLiteral("extract"), QStringLiteral("--backbone"), backbone, QStringLiteral("--data"), m_dataset.root};
+    QStringList args{QStringLiteral("extract"), QStringLiteral("--backbone"), backbone, QStringLiteral("--data"), m_session->dataset().root};
     if (m_settings.threads > 0)
         args << QStringLiteral("--threads") << QString::number(m_settings.threads);
     auto *job = new ProcessJob(tr("Extract features"), xtasProgram(), args);
-    connect(job, &Job::finished, this, [this, root = m_dataset.root](bool ok) {
-        if (ok && root == m_dataset.root)
+    connect(job, &Job::finished, this, [this, generation = m_session->generation()](bool ok) {
+        if (ok && generation == m_session->generation())
             reloadDatasetFiles();
     });
-    m_jobs->enqueue(job);
+    m_session->jobs()->enqueue(job);
     return job;
 }
 
 void MainWindow::reloadDatasetFiles()
 {
     // The manifest changed on disk (new feature files): take its paths, keep every open editor.
-    Expected<Dataset> ds = Dataset::open(m_dataset.root);
-    if (!ds) {
-        m_status->setText(ds.error());
+    if (auto ok = m_session->reloadDatasetFiles(); !ok) {
+        m_status->setText(ok.error());
         return;
     }
-    m_dataset = std::move(*ds);
-    m_workspace->replaceDataset(m_dataset);
     const QString stream = m_stream;
-    m_model->setDataset(m_dataset);
+    m_model->setDataset(m_session->dataset());
     m_tree->expandToDepth(1);
-    for (const QString &s : m_workspace->modifiedStreams())
+    for (const QString &s : m_session->workspace()->modifiedStreams())
         refreshStatus(s);
     m_stream.clear();
     selectStream(stream);
 }
 
-bool MainWindow::askAboutRunningJobs()
+bool MainWindow::askAboutRunningJobs(const QString &why)
 {
-    const QList<Job *> running = m_jobs->unfinished();
+    const QList<Job *> running = m_session->jobs()->unfinished();
     if (running.isEmpty())
         return true;
     QStringList titles;
     for (Job *j : running)
         titles << j->title();
-    const auto answer = m_prompt(tr("Jobs are running"),
-                                 tr("%1 still running or queued:\n%2\n\nCancel them and quit? (A cancelled training run keeps its last epoch.)")
-                                     .arg(running.size()).arg(titles.join(QLatin1Char('\n'))),
+    const QString text = why.isEmpty()
+                             ? tr("%1 still running or queued:\n%2\n\nCancel them and quit? (A cancelled training run keeps its last epoch.)")
+                             : tr("%1 still running or queued:\n%2\n\nThey belong to this dataset. Cancel them? (A cancelled training run keeps its last epoch.)");
+    const auto answer = m_prompt(why.isEmpty() ? tr("Jobs are running") : why, text.arg(running.size()).arg(titles.join(QLatin1Char('\n'))),
                                  QMessageBox::Yes | QMessageBox::No);
     return answer == QMessageBox::Yes;
 }

@@ -26,6 +26,7 @@ bool MainWindow::restoreSession()
     // Copied: opening the dataset records it again.
     const QString stream = m_settings.lastStream;
     const int frame = m_settings.lastFrame;
+    const double first = m_settings.lastFirstFrame, framesPerPixel = m_settings.lastFramesPerPixel;
     QString error;
     if (!openDataset(folder, &error, true)) {
         m_status->setText(tr("Could not reopen %1: %2").arg(QDir::toNativeSeparators(folder), error));
@@ -33,16 +34,18 @@ bool MainWindow::restoreSession()
     }
     if (stream.isEmpty() || !selectStream(stream))
         selectFirstStream();
-    else
+    else {
         seek(frame);
-    m_status->setText(tr("Reopened %1 where you left it").arg(QDir::toNativeSeparators(m_dataset.root)));
+        m_timeline->setView(first, framesPerPixel); // after the seek, which may scroll to the playhead
+    }
+    m_status->setText(tr("Reopened %1 where you left it").arg(QDir::toNativeSeparators(m_session->dataset().root)));
     return true;
 }
 
 bool MainWindow::selectFirstStream()
 {
-    const std::vector<StreamRef> all = m_dataset.allStreams();
-    return !all.empty() && selectStream(m_dataset.stream(all.front()).name);
+    const std::vector<StreamRef> all = m_session->dataset().allStreams();
+    return !all.empty() && selectStream(m_session->dataset().stream(all.front()).name);
 }
 
 void MainWindow::showFirstSteps()

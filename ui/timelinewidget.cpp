@@ -158,6 +158,17 @@ void TimelineWidget::panBy(double pixels) { setFirstFrame(m_first + pixels * m_f
 
 double TimelineWidget::visibleFrames() const { return std::max(1, width() - kNameWidth) * m_fpp; }
 
+void TimelineWidget::setView(double first, double framesPerPixel)
+{
+    if (!(framesPerPixel > 0))
+        return;
+    m_fpp = framesPerPixel;
+    m_first = first;
+    clampView();
+    Q_EMIT viewChanged();
+    update();
+}
+
 void TimelineWidget::setFirstFrame(double frame)
 {
     if (frame == m_first)

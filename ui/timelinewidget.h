@@ -71,6 +71,8 @@ public:
     // Frames the plot shows at the current zoom, and scrolling to a first frame (clamped).
     double visibleFrames() const;
     void setFirstFrame(double frame);
+    // A zoom and first frame in view (restored from an earlier session; kept when the widget resizes).
+    void setView(double first, double framesPerPixel);
     void setFollowPlayhead(bool follow) { m_follow = follow; }
 
     // Geometry, public for tests and for the owner's hit tests.

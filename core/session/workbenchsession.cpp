@@ -283,6 +283,7 @@ void WorkbenchSession::setMistakes(const QHash<QString, std::vector<Mistake>> &b
     for (auto it = byStream.constBegin(); it != byStream.constEnd(); ++it)
         m_mistakes.insert(it.key(), it.value());
     rebuildReview();
+    Q_EMIT overlaysChanged(byStream.keys());
 }
 
 // ---- Review

@@ -126,7 +126,7 @@ public:
 
 Q_SIGNALS:
     void datasetOpened();
-    void overlaysChanged(const QStringList &streams);
+    void overlaysChanged(const QStringList &streams); // predictions, suggestions or mistakes of these streams
     void bundleChanged();
     void reviewRebuilt();                         // a new queue (items may have moved)
     void decisionChanged(const QString &key);     // one item's decision (a step, its undo, its redo)

@@ -27,6 +27,8 @@ WorkbenchSettings WorkbenchSettings::load(QSettings &s)
             out.recentDatasets << folder;
     out.lastStream = s.value(QStringLiteral("session/stream")).toString();
     out.lastFrame = std::max(0, s.value(QStringLiteral("session/frame"), 0).toInt());
+    out.lastFramesPerPixel = std::max(0.0, s.value(QStringLiteral("session/framesPerPixel"), 0.0).toDouble());
+    out.lastFirstFrame = std::max(0.0, s.value(QStringLiteral("session/firstFrame"), 0.0).toDouble());
     return out;
 }
 
@@ -46,6 +48,8 @@ void WorkbenchSettings::save(QSettings &s) const
     s.setValue(QStringLiteral("recentDatasets"), recentDatasets);
     s.setValue(QStringLiteral("session/stream"), lastStream);
     s.setValue(QStringLiteral("session/frame"), lastFrame);
+    s.setValue(QStringLiteral("session/framesPerPixel"), lastFramesPerPixel);
+    s.setValue(QStringLiteral("session/firstFrame"), lastFirstFrame);
     s.sync();
 }
 
@@ -54,7 +58,8 @@ bool WorkbenchSettings::operator==(const WorkbenchSettings &o) const
     return vlm.endpoint == o.vlm.endpoint && vlm.model == o.vlm.model && vlm.maxTokens == o.vlm.maxTokens
            && vlm.temperature == o.vlm.temperature && vlm.timeoutMs == o.vlm.timeoutMs && threads == o.threads
            && autosaveSeconds == o.autosaveSeconds && language == o.language && modelBundle == o.modelBundle && backbone == o.backbone
-           && annotator == o.annotator && recentDatasets == o.recentDatasets && lastStream == o.lastStream && lastFrame == o.lastFrame;
+           && annotator == o.annotator && recentDatasets == o.recentDatasets && lastStream == o.lastStream && lastFrame == o.lastFrame
+           && lastFramesPerPixel == o.lastFramesPerPixel && lastFirstFrame == o.lastFirstFrame;
 }
 
 void WorkbenchSettings::rememberDataset(const QString &folder)

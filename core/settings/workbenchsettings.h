@@ -23,6 +23,8 @@ struct WorkbenchSettings {
     QStringList recentDatasets;     // most recent first, at most kRecentDatasets
     QString lastStream;             // of recentDatasets.front(), when the window closed
     int lastFrame = 0;              // the playhead then (demonstration frames)
+    double lastFramesPerPixel = 0;  // the timeline's zoom then (0: the whole stream in view)
+    double lastFirstFrame = 0;      // and its first frame in view
 
     static constexpr int kRecentDatasets = 8;
     // Puts `folder` first in recentDatasets (once), dropping the oldest beyond the limit.
