@@ -255,7 +255,7 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     // A decision taken, undone or redone: the queue shows it and the selection follows it.
     connect(m_session, &WorkbenchSession::decisionChanged, this, [this](const QString &key) {
         m_reviewPanel->refresh();
-        if (const int index = m_session->review().indexOf(key); index >= 0 && m_reviewPanel->currentIndex() != index)
+        if (const int index = m_session->review().indexOf(key); !m_acceptingAll && index >= 0 && m_reviewPanel->currentIndex() != index)
             selectReviewItem(index);
     });
     connect(m_speed, &QComboBox::activated, this, [this](int index) { setSpeed(m_speed->itemData(index).toInt()); });

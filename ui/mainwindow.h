@@ -299,6 +299,7 @@ private:
     bool m_loop = false;
     Prompt m_prompt;
     Choice m_choose;
+    bool m_acceptingAll = false;                          // Accept All writes: the selection stays
     bool m_askingToQuit = false;                          // a question of closing the window is open
     bool m_closing = false;                               // the window closes: no new job, no question
     // Closing with running jobs: they are cancelled, and the window stays until they have ended or

@@ -79,7 +79,9 @@ int MainWindow::acceptAll(AcceptRule rule)
     if (answer != QMessageBox::Yes || plan.kept == 0)
         return 0;
     // The prompt ran an event loop: the session checks that every kept item is still there.
+    m_acceptingAll = true; // one selection at the end, not one per decision
     const Expected<int> written = m_session->applyAcceptAll(plan);
+    m_acceptingAll = false;
     if (!written) {
         m_status->setText(written.error());
         return 0;
