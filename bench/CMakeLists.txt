@@ -11,6 +11,11 @@ target_link_libraries(bench_extract PRIVATE xtas_ml ${OpenCV_LIBS})
 target_include_directories(bench_extract PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(bench_extract PRIVATE ${XTAS_WARNING_FLAGS})
 
+# Inference on a 100k-frame stream and the workbench's split inference: time and peak memory.
+add_executable(bench_inference bench_inference.cpp)
+target_link_libraries(bench_inference PRIVATE xtas_ui xtas_synth)
+target_compile_definitions(bench_inference PRIVATE XTAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_options(bench_inference PRIVATE ${XTAS_WARNING_FLAGS})
 
 # Data-layer benchmarks (Google Benchmark).
 find_package(benchmark QUIET)
