@@ -5,6 +5,7 @@
 #include <QAction>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QListWidget>
@@ -34,7 +35,7 @@ QString decisionText(ReviewDecision d)
 
 ReviewPanel::ReviewPanel(QWidget *parent)
     : QWidget(parent), m_split(new QCheckBox(tr("Whole split"))), m_progress(new QLabel), m_list(new QListWidget), m_details(new QLabel),
-      m_answer(new QPlainTextEdit), m_rule(new QComboBox)
+      m_answer(new QPlainTextEdit), m_rule(new QComboBox), m_buttons(new QGridLayout)
 {
     setAccessibleName(tr("Review queue"));
     m_list->setAccessibleName(tr("Flagged segments"));
@@ -46,6 +47,9 @@ ReviewPanel::ReviewPanel(QWidget *parent)
     m_answer->setPlaceholderText(tr("The VLM's raw answer appears here (Q asks it)."));
     m_rule->addItem(tr("set-safe (no ground truth needed)"), int(AcceptRule::SetSafe));
     m_rule->addItem(tr("edit-safe (audit: needs ground truth)"), int(AcceptRule::EditSafe));
+    // A narrow panel cuts the chosen rule: its whole text on hover.
+    connect(m_rule, &QComboBox::currentTextChanged, m_rule, &QWidget::setToolTip);
+    m_rule->setToolTip(m_rule->currentText());
     auto *top = new QHBoxLayout;
     top->addWidget(m_split);
     top->addStretch(1);
@@ -60,7 +64,6 @@ ReviewPanel::ReviewPanel(QWidget *parent)
         m_thumbs[i]->setAccessibleName(names[i]);
         thumbs->addWidget(m_thumbs[i]);
     }
-    auto *buttons = new QHBoxLayout;
     const auto button = [&](const QString &text, auto signal) {
         auto *b = new QPushButton(text);
         b->setFocusPolicy(Qt::NoFocus);
@@ -68,12 +71,13 @@ ReviewPanel::ReviewPanel(QWidget *parent)
             if (currentIndex() >= 0)
                 Q_EMIT(this->*signal)(currentIndex());
         });
-        buttons->addWidget(b);
+        m_buttonList << b;
     };
     button(tr("Accept (A)"), &ReviewPanel::acceptRequested);
     button(tr("Reject (R)"), &ReviewPanel::rejectRequested);
     button(tr("Relabel (E)"), &ReviewPanel::relabelRequested);
     button(tr("Ask VLM (Q)"), &ReviewPanel::askVlmRequested);
+    arrangeButtons();
     auto *all = new QHBoxLayout;
     auto *acceptAll = new QPushButton(tr("Accept All..."));
     acceptAll->setFocusPolicy(Qt::NoFocus);
@@ -88,7 +92,7 @@ ReviewPanel::ReviewPanel(QWidget *parent)
     layout->addLayout(thumbs);
     layout->addWidget(m_details);
     layout->addWidget(m_answer);
-    layout->addLayout(buttons);
+    layout->addLayout(m_buttons);
     layout->addLayout(all);
     connect(m_list, &QListWidget::currentRowChanged, this, [this](int row) {
         showCurrent();
@@ -111,6 +115,29 @@ ReviewPanel::ReviewPanel(QWidget *parent)
 }
 
 ReviewPanel::~ReviewPanel() = default;
+
+void ReviewPanel::resizeEvent(QResizeEvent *event)
+{
+    QWidget::resizeEvent(event);
+    arrangeButtons();
+}
+
+// The four review buttons in one row where their texts fit (English), else two by two (German on
+// a 1366x768 screen cut "Neu beschriften (E)").
+void ReviewPanel::arrangeButtons()
+{
+    int needed = std::max(0, m_buttons->horizontalSpacing()) * int(m_buttonList.size() - 1) + 8; // 8: the panel's margins
+    for (const QWidget *b : m_buttonList)
+        needed += b->sizeHint().width();
+    const int columns = needed <= width() ? int(m_buttonList.size()) : 2;
+    if (columns == m_buttonColumns)
+        return;
+    m_buttonColumns = columns;
+    for (QWidget *b : m_buttonList)
+        m_buttons->removeWidget(b);
+    for (int i = 0; i < int(m_buttonList.size()); ++i)
+        m_buttons->addWidget(m_buttonList[i], i / columns, i % columns);
+}
 
 QAction *ReviewPanel::addKey(const QString &text, const QList<QKeySequence> &keys, std::function<void()> slot)
 {
@@ -188,6 +215,7 @@ void ReviewPanel::refresh()
                 text += QStringLiteral("  [%1]").arg(item.decision == ReviewDecision::Accepted ? tr("confirmed")
                                                      : item.decision == ReviewDecision::Rejected ? tr("dismissed") : decisionText(item.decision));
             auto *row = new QListWidgetItem(text, m_list);
+            row->setToolTip(text); // a narrow panel cuts the row
             row->setForeground(item.decision != ReviewDecision::Pending ? palette().color(QPalette::PlaceholderText) : QColor(180, 40, 40));
             continue;
         }
@@ -200,6 +228,7 @@ void ReviewPanel::refresh()
         if (item.decision != ReviewDecision::Pending)
             text += QStringLiteral("  [%1]").arg(decisionText(item.decision));
         auto *row = new QListWidgetItem(text, m_list);
+        row->setToolTip(text);
         if (item.decision != ReviewDecision::Pending)
             row->setForeground(palette().color(QPalette::PlaceholderText));
     }

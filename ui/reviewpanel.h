@@ -19,6 +19,7 @@
 
 class QCheckBox;
 class QComboBox;
+class QGridLayout;
 class QLabel;
 class QListWidget;
 class QPlainTextEdit;
@@ -53,6 +54,9 @@ public:
     QString detailsText() const;
     QString answerText() const;
 
+protected:
+    void resizeEvent(QResizeEvent *event) override;
+
 Q_SIGNALS:
     void itemSelected(int index);
     void acceptRequested(int index);
@@ -64,6 +68,7 @@ Q_SIGNALS:
 
 private:
     void showCurrent();
+    void arrangeButtons();
     QAction *addKey(const QString &text, const QList<QKeySequence> &keys, std::function<void()> slot);
 
     const ReviewQueue *m_queue = nullptr;
@@ -77,6 +82,9 @@ private:
     QLabel *m_details;
     QPlainTextEdit *m_answer;
     QComboBox *m_rule;
+    QGridLayout *m_buttons;
+    QList<QWidget *> m_buttonList; // Accept, Reject, Relabel, Ask VLM: one row, or two where they do not fit
+    int m_buttonColumns = 0;
     std::function<int(const QString &, int)> m_groundTruth;
 };
 

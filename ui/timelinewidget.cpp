@@ -290,7 +290,12 @@ void TimelineWidget::paintRuler(QPainter &p)
         if (x < kNameWidth)
             continue;
         p.drawLine(QPointF(x, kRulerHeight - 6), QPointF(x, kRulerHeight));
-        p.drawText(QPointF(x + 3, kRulerHeight - 8), QStringLiteral("%1  %2").arg(f).arg(formatFrameTime(f, m_fps)));
+        // At the right edge the label is shortened to the frame, or left out, rather than cut.
+        QString label = QStringLiteral("%1  %2").arg(f).arg(formatFrameTime(f, m_fps));
+        if (x + 3 + p.fontMetrics().horizontalAdvance(label) > width())
+            label = QString::number(f);
+        if (x + 3 + p.fontMetrics().horizontalAdvance(label) <= width())
+            p.drawText(QPointF(x + 3, kRulerHeight - 8), label);
     }
 }
 
