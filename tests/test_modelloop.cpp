@@ -10,6 +10,7 @@
 #include "jobspanel.h"
 #include "mainwindow.h"
 #include "reviewpanel.h"
+#include "scriptedserver.h"
 #include "settingsdialog.h"
 #include "testutil.h"
 #include "timelinewidget.h"
@@ -24,6 +25,7 @@
 #include <QLineEdit>
 #include <QListWidget>
 #include <QPlainTextEdit>
+#include <QPointer>
 #include <QScopeGuard>
 #include <QSemaphore>
 #include <QSpinBox>
@@ -61,7 +63,7 @@ private:
     QMessageBox::StandardButton m_answer = QMessageBox::Yes;
     QString m_asked;
 
-    std::unique_ptr<MainWindow> openWindow(const QString &stream = QStringLiteral("robot_001_left"))
+    std::unique_ptr<MainWindow> openWindow(const QString &stream = QStringLiteral("robot_001_left"), const QString &dataset = QString())
     {
         auto w = std::make_unique<MainWindow>(QString(), nullptr, RecoveryStore(m_dir.filePath(QStringLiteral("recovery"))));
         w->setPrompt([this](const QString &, const QString &text, QMessageBox::StandardButtons) {
@@ -69,7 +71,7 @@ private:
             return m_answer;
         });
         QString error;
-        if (!w->openDataset(m_sample, &error, true))
+        if (!w->openDataset(dataset.isEmpty() ? m_sample : dataset, &error, true))
             qWarning("%s", qPrintable(error));
         w->selectStream(stream);
         w->show();
@@ -330,6 +332,53 @@ private Q_SLOTS:
         for (const TimelineTrack &t : w->timeline()->tracks())
             names << t.name;
         QVERIFY(names.contains(QStringLiteral("VLM suggestions")));
+        m_answer = QMessageBox::Discard;
+    }
+
+    // Cancelling the VLM job aborts its open request at once: the server takes the request and
+    // never answers, the client would wait 10 minutes; the job ends Cancelled long before, shows
+    // no suggestions, and the GUI thread (where the server lives) kept turning meanwhile.
+    void askingTheVlmCanBeCancelled()
+    {
+        QTemporaryDir dir;
+        const QString fresh = dir.filePath(QStringLiteral("sample"));
+        QVERIFY(xtas::test::copyTree(QStringLiteral(XTAS_SOURCE_DIR "/samples/toycar"), fresh));
+        auto w = openWindow(QStringLiteral("robot_001_left"), fresh);
+        infer(*w, {QStringLiteral("robot_001_left")});
+        QVERIFY(!w->reviewQueue().items().empty());
+        test::ScriptedServer server; // in this (the GUI) thread: it only hears the request while this thread turns
+        test::Reply hang;
+        hang.hang = true;
+        server.script = {hang};
+        WorkbenchSettings s = w->settings();
+        s.vlm.endpoint = server.endpoint();
+        s.vlm.model = QStringLiteral("scripted");
+        s.vlm.timeoutMs = 10 * 60 * 1000; // a cancel that does not abort waits this long: the QTRY below fails first
+        s.vlm.retries = 0;
+        s.vlm.cacheDir.clear();
+        w->applySettings(s);
+        Job *job = w->askVlm(QStringLiteral("robot_001_left"));
+        QVERIFY(job);
+        QPointer<Job> alive(job);
+        const auto asked = xtas::test::measureResponsiveness([&] { return job->isFinished() || (job->state() == Job::State::Running && !server.requests.empty()); }, 60000);
+        QVERIFY2(job->state() == Job::State::Running, qPrintable(job->error()));
+        QVERIFY2(!server.requests.empty(), "the VLM request never reached the server");
+        QVERIFY(server.requests.front().startsWith("POST "));
+        QVERIFY(asked.ticks > 0);
+        job->cancel();
+        const auto cancelling = xtas::test::measureResponsiveness([&] { return !alive || job->isFinished(); }, 60000);
+        QVERIFY(alive);
+        QVERIFY2(job->isFinished(), "cancelling did not abort the open VLM request");
+        QCOMPARE(job->state(), Job::State::Cancelled);
+        QVERIFY(cancelling.ticks > 0); // the event loop turned while the job wound down
+        qInfo("GUI-thread event loop while the VLM job was cancelled (%lld ms): %d ticks, longest gap %lld ms", cancelling.elapsedMs,
+              cancelling.ticks, cancelling.longestGapMs);
+        QApplication::processEvents();
+        const StreamOverlay *overlay = w->session()->overlay(QStringLiteral("robot_001_left"));
+        QVERIFY(overlay);
+        QVERIFY(overlay->suggestions.empty());
+        for (const ReviewItem &item : w->reviewQueue().items())
+            QCOMPARE(item.suggested, -1);
         m_answer = QMessageBox::Discard;
     }
 
