@@ -409,6 +409,8 @@ private Q_SLOTS:
         QString error;
         QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
         QCOMPARE(w.activeModelText(), QStringLiteral("Model: %1").arg(QFileInfo(w.modelBundle()).fileName()));
+        // Its sets make set-safe the Accept All rule (it was left at edit-safe from the window's start without a model).
+        QCOMPARE(w.reviewPanel()->acceptAllRule(), AcceptRule::SetSafe);
         // A bundle without calibration says so.
         const QString plain = m_dir.filePath(QStringLiteral("uncalibrated"));
         QVERIFY(test::copyTree(w.modelBundle(), plain));
@@ -421,6 +423,7 @@ private Q_SLOTS:
         test::writeFile(json.fileName(), QJsonDocument(o).toJson());
         w.setModelBundle(plain);
         QCOMPARE(w.activeModelText(), QStringLiteral("Model: uncalibrated (not calibrated)"));
+        QCOMPARE(w.reviewPanel()->acceptAllRule(), AcceptRule::EditSafe); // no sets to check against
     }
 
     // A job just started is the one the jobs panel shows.

@@ -1375,12 +1375,8 @@ Sie gehören zu diesem Datensatz. Abbrechen? (Ein abgebrochenes Training behält
         </translation>
     </message>
     <message>
-        <source>Mark Stream &amp;Done</source>
-        <translation>Stream als &amp;fertig markieren</translation>
-    </message>
-    <message>
         <source>&amp;Approve Stream</source>
-        <translation>Stream &amp;freigeben</translation>
+        <translation>Stream fr&amp;eigeben</translation>
     </message>
     <message>
         <source>No annotation open to mark: select a stream first</source>
@@ -1401,6 +1397,10 @@ Sie gehören zu diesem Datensatz. Abbrechen? (Ein abgebrochenes Training behält
     <message>
         <source>&lt;p&gt;&lt;b&gt;Annotation&lt;/b&gt;: %1</source>
         <translation>&lt;p&gt;&lt;b&gt;Annotation&lt;/b&gt;: %1</translation>
+    </message>
+    <message>
+        <source>Mark Stream Do&amp;ne</source>
+        <translation>Stream als &amp;fertig markieren</translation>
     </message>
 </context>
 <context>

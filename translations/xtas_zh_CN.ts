@@ -1368,10 +1368,6 @@ They belong to this dataset. Cancel them? (A cancelled training run keeps its la
         </translation>
     </message>
     <message>
-        <source>Mark Stream &amp;Done</source>
-        <translation>将流标记为完成(&amp;D)</translation>
-    </message>
-    <message>
         <source>&amp;Approve Stream</source>
         <translation>批准流(&amp;A)</translation>
     </message>
@@ -1394,6 +1390,10 @@ They belong to this dataset. Cancel them? (A cancelled training run keeps its la
     <message>
         <source>&lt;p&gt;&lt;b&gt;Annotation&lt;/b&gt;: %1</source>
         <translation>&lt;p&gt;&lt;b&gt;标注&lt;/b&gt;：%1</translation>
+    </message>
+    <message>
+        <source>Mark Stream Do&amp;ne</source>
+        <translation>将流标记为完成(&amp;N)</translation>
     </message>
 </context>
 <context>

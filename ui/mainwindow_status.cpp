@@ -24,7 +24,7 @@ void MainWindow::createStatusActions(QMenu *edit)
 {
     edit->addSeparator();
     const std::pair<AnnotationState, QString> marks[] = {
-        {AnnotationState::Done, tr("Mark Stream &Done")}, {AnnotationState::Approved, tr("&Approve Stream")}};
+        {AnnotationState::Done, tr("Mark Stream Do&ne")}, {AnnotationState::Approved, tr("&Approve Stream")}};
     for (const auto &[state, text] : marks) {
         QAction *a = edit->addAction(text);
         a->setObjectName(QString::fromLatin1(actionName(state)));

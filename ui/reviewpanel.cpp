@@ -49,6 +49,7 @@ ReviewPanel::ReviewPanel(QWidget *parent)
     m_rule->addItem(tr("edit-safe (audit: needs ground truth)"), int(AcceptRule::EditSafe));
     // A narrow panel cuts the chosen rule: its whole text on hover.
     connect(m_rule, &QComboBox::currentTextChanged, m_rule, &QWidget::setToolTip);
+    connect(m_rule, &QComboBox::activated, this, [this] { m_ruleChosen = true; });
     m_rule->setToolTip(m_rule->currentText());
     auto *top = new QHBoxLayout;
     top->addWidget(m_split);
@@ -172,6 +173,8 @@ void ReviewPanel::setSetSafeAvailable(bool available)
     item->setToolTip(available ? QString() : tr("The model is not calibrated: it has no prediction sets to check suggestions against"));
     if (!available && m_rule->currentIndex() == row)
         m_rule->setCurrentIndex(m_rule->findData(int(AcceptRule::EditSafe)));
+    else if (available && !m_ruleChosen) // set-safe is the default once there are sets, unless the reviewer chose
+        m_rule->setCurrentIndex(row);
 }
 
 AcceptRule ReviewPanel::acceptAllRule() const { return AcceptRule(m_rule->currentData().toInt()); }

@@ -82,6 +82,7 @@ private:
     QLabel *m_details;
     QPlainTextEdit *m_answer;
     QComboBox *m_rule;
+    bool m_ruleChosen = false; // the reviewer picked a rule: a model change keeps it where it can
     QGridLayout *m_buttons;
     QList<QWidget *> m_buttonList; // Accept, Reject, Relabel, Ask VLM: one row, or two where they do not fit
     int m_buttonColumns = 0;
