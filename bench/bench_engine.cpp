@@ -34,7 +34,7 @@ FloatMatrix features(int D, int T, Rng &rng)
     return m;
 }
 
-double trainFramesPerSecond(const TrainingSet &set, int batch, const QString &dir, int epochs)
+double trainFramesPerSecond(const TrainingSet &set, int batch, const QString &dir, int epochs, const QString &masks = QStringLiteral("torch"))
 {
     TrainOptions o;
     o.config = ModelConfig::defaults(QStringLiteral("mstcnpp"));
@@ -42,6 +42,7 @@ double trainFramesPerSecond(const TrainingSet &set, int batch, const QString &di
     o.recipe.epochs = epochs;
     o.recipe.warmupEpochs = 1;
     o.recipe.batchSize = batch;
+    o.dropoutMasks = masks;
     o.outDir = dir;
     QStringList names;
     for (int c = 0; c < 22; ++c)
@@ -52,8 +53,21 @@ double trainFramesPerSecond(const TrainingSet &set, int batch, const QString &di
         return 0;
     }
     double best = 1e30;
+    const EpochRecord *fastest = nullptr;
     for (const EpochRecord &e : b->history)
-        best = std::min(best, e.seconds);
+        if (e.seconds < best) {
+            best = e.seconds;
+            fastest = &e;
+        }
+    // Where that epoch's time went (the trainer's per-phase clocks, docs in modelbundle.h).
+    if (fastest) {
+        std::printf("epoch breakdown, batch %d, %s dropout masks (%.2f s):", batch, qPrintable(masks), fastest->seconds);
+        for (const char *phase : {"data", "forward", "backward", "optimizer", "metrics", "validation", "checkpoint"}) {
+            const double s = fastest->timing.value(QLatin1String(phase)).toDouble();
+            std::printf(" %s %.3f s (%.0f%%)", phase, s, 100.0 * s / fastest->seconds);
+        }
+        std::printf("\n");
+    }
     return double(set.frames()) / best;
 }
 
@@ -94,6 +108,7 @@ int main(int argc, char **argv)
                 threads, qPrintable(cpuModel()), videos, frames);
     const double xtasTrain = trainFramesPerSecond(set, 1, dir.filePath(QStringLiteral("b1")), epochs);
     const double xtasTrainBatched = trainFramesPerSecond(set, 4, dir.filePath(QStringLiteral("b4")), epochs);
+    const double xtasTrainFast = trainFramesPerSecond(set, 1, dir.filePath(QStringLiteral("fast")), epochs, QStringLiteral("fast"));
     auto model = Segmenter::load(dir.filePath(QStringLiteral("b1")));
     (void)model->logits(infer);
     double best = 1e30;
@@ -121,6 +136,7 @@ int main(int argc, char **argv)
                 qPrintable(ref.value(QStringLiteral("torch")).toString()));
     std::printf("| training, batch 1 (frames/s) | %.0f | %.0f | %.2fx |\n", xtasTrain, refTrain, xtasTrain / refTrain);
     std::printf("| training, batch 4 masked (frames/s) | %.0f | - | %.2fx |\n", xtasTrainBatched, xtasTrainBatched / refTrain);
+    std::printf("| training, batch 1, --dropout-masks fast (frames/s) | %.0f | - | %.2fx |\n", xtasTrainFast, xtasTrainFast / refTrain);
     std::printf("| inference (ms per 10k frames) | %.1f | %.1f | %.2fx faster |\n", xtasInfer, refInfer, refInfer / xtasInfer);
     return 0;
 }

@@ -373,6 +373,71 @@ private Q_SLOTS:
         QVERIFY(trainModel(train, &val, fiveClasses(), o)->history[0].trainLoss != a->history[0].trainLoss);
     }
 
+    // The fast dropout masks drop at the configured rate (to 1/65536), scale what they keep, are
+    // reproducible from the seed, and differ from torch's own masks (another random stream).
+    void fastDropoutMasksHaveTheRate()
+    {
+        const int n = 1 << 20;
+        for (double p : {0.5, 0.6}) {
+            const std::vector<float> fast = probe::trainingDropout(QStringLiteral("fast"), p, n, 3);
+            QCOMPARE(int(fast.size()), n);
+            int dropped = 0;
+            for (float v : fast) {
+                QVERIFY(v == 0.0f || std::abs(v - float(1.0 / (1.0 - p))) < 1e-5f);
+                dropped += v == 0.0f;
+            }
+            // Binomial standard deviation at n = 2^20 is below 5e-4: 3e-3 is six of them.
+            QVERIFY2(std::abs(double(dropped) / n - p) < 3e-3, qPrintable(QString::number(double(dropped) / n)));
+            QCOMPARE(probe::trainingDropout(QStringLiteral("fast"), p, n, 3), fast);
+            QVERIFY(probe::trainingDropout(QStringLiteral("fast"), p, n, 4) != fast);
+            QVERIFY(probe::trainingDropout(QStringLiteral("torch"), p, n, 3) != fast);
+        }
+        // Neighbouring elements are independent: pairs (kept, kept) as often as (1 - p)^2.
+        const std::vector<float> v = probe::trainingDropout(QStringLiteral("fast"), 0.5, n, 5);
+        int both = 0;
+        for (int i = 0; i + 1 < n; i += 2)
+            both += v[std::size_t(i)] != 0.0f && v[std::size_t(i + 1)] != 0.0f;
+        QVERIFY2(std::abs(double(both) / (n / 2) - 0.25) < 4e-3, qPrintable(QString::number(double(both) / (n / 2))));
+    }
+
+    // Training with them: recorded in model.json (older bundles read as torch), the same run again
+    // gives the same losses, another masks kind another run; each epoch records where its time went.
+    void fastDropoutMasksTrainAndAreRecorded()
+    {
+        QTemporaryDir dir;
+        const TrainingSet train = smallSet(3, 1);
+        TrainOptions o;
+        o.config = tiny();
+        o.recipe.epochs = 2;
+        o.recipe.warmupEpochs = 1;
+        o.dropoutMasks = QStringLiteral("fast");
+        o.outDir = dir.filePath(QStringLiteral("fast"));
+        auto a = trainModel(train, nullptr, fiveClasses(), o);
+        QVERIFY2(a.ok(), qPrintable(a.error()));
+        QCOMPARE(a->config.dropoutMasks, QStringLiteral("fast"));
+        auto read = ModelBundle::read(o.outDir);
+        QVERIFY2(read.ok(), qPrintable(read.error()));
+        QCOMPARE(read->config.dropoutMasks, QStringLiteral("fast"));
+        o.outDir = dir.filePath(QStringLiteral("fast2"));
+        auto b = trainModel(train, nullptr, fiveClasses(), o);
+        QVERIFY(b.ok());
+        QCOMPARE(b->history[1].trainLoss, a->history[1].trainLoss);
+        o.dropoutMasks = QStringLiteral("torch");
+        o.outDir = dir.filePath(QStringLiteral("torch"));
+        auto c = trainModel(train, nullptr, fiveClasses(), o);
+        QVERIFY(c.ok());
+        QVERIFY(c->history[1].trainLoss != a->history[1].trainLoss);
+        o.dropoutMasks = QStringLiteral("bernoulli");
+        o.outDir = dir.filePath(QStringLiteral("bad"));
+        auto bad = trainModel(train, nullptr, fiveClasses(), o);
+        QVERIFY(!bad.ok());
+        QVERIFY2(bad.error().contains(QStringLiteral("dropout masks")), qPrintable(bad.error()));
+        for (const char *phase : {"data", "forward", "backward", "optimizer", "metrics", "validation", "checkpoint"})
+            QVERIFY2(read->history[0].timing.contains(QLatin1String(phase)), phase);
+        QVERIFY(read->history[0].timing.value(QStringLiteral("forward")).toDouble() > 0);
+        QVERIFY(read->history[0].timing.value(QStringLiteral("backward")).toDouble() > 0);
+    }
+
     void bundleRoundTripAndFineTuning()
     {
         QTemporaryDir dir;

@@ -35,6 +35,8 @@ int runTrain(const QStringList &args)
         {QStringLiteral("layers-r"), QStringLiteral("Layers of the refinement stages."), QStringLiteral("N")},
         {QStringLiteral("maps"), QStringLiteral("Feature maps (64; bilstm: 256)."), QStringLiteral("N")},
         {QStringLiteral("dropout"), QStringLiteral("Dropout (0.6; asformer, bilstm: 0.5)."), QStringLiteral("P")},
+        {QStringLiteral("dropout-masks"), QStringLiteral("How dropout masks are drawn in training: torch (default) or fast (16-bit draws,\n"
+                                                        "several times cheaper on CPU; README, Benchmarks)."), QStringLiteral("KIND")},
         {QStringLiteral("epochs"), QStringLiteral("Epochs (100)."), QStringLiteral("N")},
         {QStringLiteral("lr"), QStringLiteral("Peak learning rate (5e-4)."), QStringLiteral("X")},
         {QStringLiteral("batch"), QStringLiteral("Videos per step, padded with masks (1)."), QStringLiteral("N")},
@@ -85,6 +87,12 @@ int runTrain(const QStringList &args)
     train.resume = parser.isSet(QStringLiteral("resume"));
     if (parser.isSet(QStringLiteral("causal")))
         train.causal = true;
+    if (parser.isSet(QStringLiteral("dropout-masks"))) {
+        const QString masks = parser.value(QStringLiteral("dropout-masks"));
+        if (masks != QLatin1String("torch") && masks != QLatin1String("fast"))
+            return usageError(parser, QStringLiteral("train"), QStringLiteral("--dropout-masks: expected torch or fast"));
+        train.dropoutMasks = masks;
+    }
 
     auto ds = Dataset::open(parser.value(QStringLiteral("data")));
     if (!ds) {

@@ -66,6 +66,8 @@ QJsonObject ModelBundle::toJson() const
             o.insert(QStringLiteral("train_acc"), e.trainAccuracy);
         if (e.validation)
             o.insert(QStringLiteral("val"), *e.validation);
+        if (!e.timing.isEmpty())
+            o.insert(QStringLiteral("timing"), e.timing);
         epochs.append(o);
     }
     QJsonObject root{{QStringLiteral("schema"), QStringLiteral("xtas-model")},
@@ -142,6 +144,7 @@ Expected<ModelBundle> ModelBundle::fromJson(const QJsonObject &o, const QString 
         rec.trainAccuracy = e.value(QStringLiteral("train_acc")).toDouble(-1);
         if (e.contains(QStringLiteral("val")))
             rec.validation = e.value(QStringLiteral("val")).toObject();
+        rec.timing = e.value(QStringLiteral("timing")).toObject();
         b.history.push_back(rec);
     }
     return b;

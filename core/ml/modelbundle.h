@@ -26,6 +26,10 @@ struct EpochRecord {
     double seconds = 0;
     double trainAccuracy = -1;     // frame accuracy on the training batches (dropout on), x100
     std::optional<QJsonObject> validation; // acc, edit, f1_10, f1_25, f1_50, loss
+    // Where the epoch's time went, in seconds: data (batches), forward (with the loss), backward,
+    // optimizer, metrics (training accuracy), validation, checkpoint (weights and optimizer state
+    // written after the epoch; not part of `seconds`). Empty in bundles written before it existed.
+    QJsonObject timing;
 };
 
 inline constexpr int kBundleSchemaVersion = 1;

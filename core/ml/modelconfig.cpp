@@ -83,6 +83,8 @@ QString ModelConfig::check() const
         return QStringLiteral("layers must be 1-24, got %1 and %2").arg(layersPG).arg(layersR);
     if (featureMaps < 1 || featureMaps > 4096)
         return QStringLiteral("feature maps must be 1-4096, got %1").arg(featureMaps);
+    if (dropoutMasks != QLatin1String("torch") && dropoutMasks != QLatin1String("fast"))
+        return QStringLiteral("dropout masks must be torch or fast, got \"%1\"").arg(dropoutMasks);
     if (dropout < 0 || dropout >= 1)
         return QStringLiteral("dropout must be in [0, 1), got %1").arg(dropout);
     // Upper bounds far above any real model, so a damaged model.json cannot ask for 256 GB.
@@ -97,7 +99,8 @@ QJsonObject ModelConfig::toJson() const
             {QStringLiteral("layers_pg"), layersPG}, {QStringLiteral("layers_r"), layersR},
             {QStringLiteral("feature_maps"), featureMaps}, {QStringLiteral("dropout"), dropout},
             {QStringLiteral("feature_dim"), featureDim},   {QStringLiteral("classes"), classes},
-            {QStringLiteral("causal"), causal}, {QStringLiteral("channel_masking"), channelMasking}};
+            {QStringLiteral("causal"), causal}, {QStringLiteral("channel_masking"), channelMasking},
+            {QStringLiteral("dropout_masks"), dropoutMasks}};
 }
 
 Expected<ModelConfig> ModelConfig::fromJson(const QJsonObject &o, const QString &where)
@@ -121,6 +124,11 @@ Expected<ModelConfig> ModelConfig::fromJson(const QJsonObject &o, const QString 
     if (!masking.isUndefined() && !masking.isDouble())
         return makeError(QStringLiteral("%1: config: \"channel_masking\" must be a number").arg(where));
     c.channelMasking = masking.toDouble(0.0);
+    // Written since the fast masks exist; older bundles used torch's.
+    const QJsonValue masks = o.value(QStringLiteral("dropout_masks"));
+    if (!masks.isUndefined() && !masks.isString())
+        return makeError(QStringLiteral("%1: config: \"dropout_masks\" must be \"torch\" or \"fast\"").arg(where));
+    c.dropoutMasks = masks.toString(QStringLiteral("torch"));
     if (const QString bad = c.check(); !bad.isEmpty())
         return makeError(QStringLiteral("%1: config: %2").arg(where, bad));
     return c;

@@ -33,6 +33,10 @@ struct ModelConfig {
     int featureDim = 192;
     int classes = 22;
     bool causal = false;
+    // How training draws the TCN layers' dropout masks: "torch" (torch's bernoulli_, a serial
+    // generator: about 30% of an MS-TCN++ epoch on CPU) or "fast" (16-bit uniform draws taken four
+    // at a time from 64-bit ones, the rate rounded to 1/65536). Inference is the same either way.
+    QString dropoutMasks = QStringLiteral("torch");
 
     static QStringList architectures();
     // The paper's configuration of an architecture (mstcn: 4 stages of 10 layers; tcn: 1 stage;

@@ -108,4 +108,13 @@ bool saveReferenceCase(const ModelConfig &config, std::uint64_t seed, const Floa
     return f.open(QIODevice::WriteOnly) && f.write(bytes.data(), qint64(bytes.size())) == qint64(bytes.size());
 }
 
+std::vector<float> trainingDropout(const QString &masks, double p, int values, std::uint64_t seed)
+{
+    torch::manual_seed(seed);
+    const torch::Tensor x = torch::ones({1, 1, values});
+    const torch::Tensor y = masks == QLatin1String("fast") ? ml::fastDropout(x, p) : torch::dropout(x, p, true);
+    const torch::Tensor flat = y.contiguous().view({-1});
+    return std::vector<float>(flat.data_ptr<float>(), flat.data_ptr<float>() + flat.numel());
+}
+
 } // namespace xtas::probe

@@ -40,4 +40,8 @@ bool saveWeightsAs(const ModelConfig &config, const QString &dtype, const QStrin
 // stage, for a cross-check against an independent PyTorch implementation.
 bool saveReferenceCase(const ModelConfig &config, std::uint64_t seed, const FloatMatrix &features, const QString &path);
 
+// Dropout in training applied to `values` (all ones) with `masks` "torch" or "fast", after
+// torch::manual_seed(seed): the output (each element 0 or 1 / (1 - p)).
+std::vector<float> trainingDropout(const QString &masks, double p, int values, std::uint64_t seed);
+
 } // namespace xtas::probe

@@ -1,4 +1,5 @@
 #include "ml/segmentationnet.h"
+#include "ml/torchutil.h"
 
 namespace xtas::ml {
 
@@ -27,7 +28,8 @@ torch::Tensor DilatedConvImpl::forward(const torch::Tensor &x)
     return m_conv(F::pad(x, F::PadFuncOptions({2 * m_dilation, 0})));
 }
 
-DualDilatedLayerImpl::DualDilatedLayerImpl(int maps, int layer, int layers, double dropout, bool causal)
+DualDilatedLayerImpl::DualDilatedLayerImpl(int maps, int layer, int layers, double dropout, bool causal, bool fastMasks)
+    : m_fastMasks(fastMasks)
 {
     m_down = register_module("conv_dilated_1", DilatedConv(maps, maps, 1 << (layers - 1 - layer), causal));
     m_up = register_module("conv_dilated_2", DilatedConv(maps, maps, 1 << layer, causal));
@@ -38,11 +40,13 @@ DualDilatedLayerImpl::DualDilatedLayerImpl(int maps, int layer, int layers, doub
 torch::Tensor DualDilatedLayerImpl::forward(const torch::Tensor &x, const torch::Tensor &mask)
 {
     torch::Tensor f = m_fusion(torch::cat({m_down(x), m_up(x)}, 1));
-    f = m_dropout(torch::relu(f));
+    f = torch::relu(f);
+    f = m_fastMasks && is_training() ? ml::fastDropout(f, m_dropout->options.p()) : m_dropout(f);
     return (x + f) * mask;
 }
 
-DilatedResidualLayerImpl::DilatedResidualLayerImpl(int maps, int dilation, double dropout, bool causal)
+DilatedResidualLayerImpl::DilatedResidualLayerImpl(int maps, int dilation, double dropout, bool causal, bool fastMasks)
+    : m_fastMasks(fastMasks)
 {
     m_dilated = register_module("conv_dilated", DilatedConv(maps, maps, dilation, causal));
     m_pointwise = register_module("conv_1x1", conv(maps, maps, 1));
@@ -51,18 +55,19 @@ DilatedResidualLayerImpl::DilatedResidualLayerImpl(int maps, int dilation, doubl
 
 torch::Tensor DilatedResidualLayerImpl::forward(const torch::Tensor &x, const torch::Tensor &mask)
 {
-    torch::Tensor f = m_dropout(m_pointwise(torch::relu(m_dilated(x))));
+    torch::Tensor f = m_pointwise(torch::relu(m_dilated(x)));
+    f = m_fastMasks && is_training() ? ml::fastDropout(f, m_dropout->options.p()) : m_dropout(f);
     return (x + f) * mask;
 }
 
-StageImpl::StageImpl(int inputs, int maps, int classes, int layers, double dropout, bool dualDilated, bool causal)
+StageImpl::StageImpl(int inputs, int maps, int classes, int layers, double dropout, bool dualDilated, bool causal, bool fastMasks)
 {
     m_in = register_module("conv_in", conv(inputs, maps, 1));
     for (int i = 0; i < layers; ++i) {
         if (dualDilated)
-            m_dual.push_back(register_module("layer" + std::to_string(i), DualDilatedLayer(maps, i, layers, dropout, causal)));
+            m_dual.push_back(register_module("layer" + std::to_string(i), DualDilatedLayer(maps, i, layers, dropout, causal, fastMasks)));
         else
-            m_residual.push_back(register_module("layer" + std::to_string(i), DilatedResidualLayer(maps, 1 << i, dropout, causal)));
+            m_residual.push_back(register_module("layer" + std::to_string(i), DilatedResidualLayer(maps, 1 << i, dropout, causal, fastMasks)));
     }
     m_out = register_module("conv_out", conv(maps, classes, 1));
 }
@@ -88,12 +93,13 @@ SegmentationNetImpl::SegmentationNetImpl(const ModelConfig &config) : m_config(c
         return;
     }
     const bool plusPlus = config.arch == QLatin1String("mstcnpp");
+    const bool fastMasks = config.dropoutMasks == QLatin1String("fast");
     m_stages.push_back(register_module("stage0", Stage(config.featureDim, config.featureMaps, config.classes,
-                                                       config.layersPG, config.dropout, plusPlus, config.causal)));
+                                                       config.layersPG, config.dropout, plusPlus, config.causal, fastMasks)));
     for (int s = 1; s < config.stages; ++s)
         m_stages.push_back(register_module("stage" + std::to_string(s),
                                            Stage(config.classes, config.featureMaps, config.classes, config.layersR,
-                                                 config.dropout, false, config.causal)));
+                                                 config.dropout, false, config.causal, fastMasks)));
 }
 
 std::vector<torch::Tensor> SegmentationNetImpl::forward(const torch::Tensor &features, const torch::Tensor &mask)

@@ -33,33 +33,35 @@ TORCH_MODULE(DilatedConv);
 // f = (f + dropout(relu(conv1x1(cat(conv3(f, 2^(L-1-i)), conv3(f, 2^i)))))) * mask
 class DualDilatedLayerImpl : public torch::nn::Module {
 public:
-    DualDilatedLayerImpl(int maps, int layer, int layers, double dropout, bool causal);
+    DualDilatedLayerImpl(int maps, int layer, int layers, double dropout, bool causal, bool fastMasks = false);
     torch::Tensor forward(const torch::Tensor &x, const torch::Tensor &mask);
 
 private:
     DilatedConv m_down{nullptr}, m_up{nullptr};
     torch::nn::Conv1d m_fusion{nullptr};
     torch::nn::Dropout m_dropout{nullptr};
+    bool m_fastMasks = false; // ModelConfig::dropoutMasks == "fast"
 };
 TORCH_MODULE(DualDilatedLayer);
 
 // f = (f + dropout(conv1x1(relu(conv3(f, dilation))))) * mask
 class DilatedResidualLayerImpl : public torch::nn::Module {
 public:
-    DilatedResidualLayerImpl(int maps, int dilation, double dropout, bool causal);
+    DilatedResidualLayerImpl(int maps, int dilation, double dropout, bool causal, bool fastMasks = false);
     torch::Tensor forward(const torch::Tensor &x, const torch::Tensor &mask);
 
 private:
     DilatedConv m_dilated{nullptr};
     torch::nn::Conv1d m_pointwise{nullptr};
     torch::nn::Dropout m_dropout{nullptr};
+    bool m_fastMasks = false;
 };
 TORCH_MODULE(DilatedResidualLayer);
 
 // One stage: conv1x1 in, layers, conv1x1 out. `dualDilated` selects the MS-TCN++ PG layers.
 class StageImpl : public torch::nn::Module {
 public:
-    StageImpl(int inputs, int maps, int classes, int layers, double dropout, bool dualDilated, bool causal);
+    StageImpl(int inputs, int maps, int classes, int layers, double dropout, bool dualDilated, bool causal, bool fastMasks = false);
     torch::Tensor forward(const torch::Tensor &x, const torch::Tensor &mask);
 
 private:

@@ -21,6 +21,11 @@ torch::Tensor toTensor(const FloatMatrix &m);
 // A (C, T) matrix copy of a (C, T) or (1, C, T) tensor on any device (copied to the CPU).
 FloatMatrix toMatrix(const torch::Tensor &t);
 
+// Dropout in training with masks from 16-bit uniform draws (four per 64-bit random number, the
+// keep threshold rounded to 1/65536): the same distribution as torch::dropout up to that rounding,
+// several times cheaper on CPU, where torch's bernoulli_ draws one 32-bit number per element.
+torch::Tensor fastDropout(const torch::Tensor &x, double p);
+
 // Writes a module's (or an optimizer's) state atomically (never a torn file) and returns the
 // SHA-256 (hex) of what was written, for model.json to record.
 Expected<QString> saveModule(const torch::nn::Module &module, const QString &path);

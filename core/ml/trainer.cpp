@@ -163,6 +163,10 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
     }
     if (options.causal)
         bundle.config.causal = *options.causal;
+    if (options.dropoutMasks)
+        bundle.config.dropoutMasks = *options.dropoutMasks;
+    if (const QString bad = bundle.config.check(); !bad.isEmpty())
+        return makeError(QStringLiteral("%1: %2").arg(bundle.folder, bad));
     bundle.config.classes = vocabulary.size();
     // The OnlineTAS post-processing of causal predictions scales with the longest training video.
     int longest = 0;
@@ -229,6 +233,10 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
         setLearningRate(optimizer, lr);
         double lossSum = 0;
         qint64 correct = 0, frames = 0;
+        // Where the time goes (CPU kernels are synchronous, so a phase's clock is its cost).
+        double tData = 0, tForward = 0, tBackward = 0, tOptimizer = 0, tMetrics = 0;
+        QElapsedTimer phase;
+        const auto lap = [&phase](double &sum) { sum += phase.nsecsElapsed() / 1e9; phase.restart(); };
         for (int step = 0; step < steps; ++step) {
             if (cancel && cancel->load()) {
                 // Before the first epoch has finished there are no weights: a model.json alone
@@ -243,11 +251,15 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
             }
             const std::vector<int> indices(order.begin() + step * batchSize,
                                            order.begin() + std::min(videos, (step + 1) * batchSize));
+            phase.start();
             const Batch b = makeBatch(train, indices);
+            lap(tData);
             optimizer.zero_grad();
+            lap(tOptimizer);
             const std::vector<torch::Tensor> out = net->forward(b.features, b.mask);
             const torch::Tensor loss = ml::segmentationLoss(out, b.targets, b.mask, weights, lossOptions);
             const double value = loss.item<double>();
+            lap(tForward);
             if (!std::isfinite(value)) {
                 // One such step turns every weight into NaN: stop before it, keep what was saved.
                 QStringList names;
@@ -260,7 +272,9 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
                                                                  : QStringLiteral("%1 holds epoch %2, the last good one").arg(bundle.folder).arg(bundle.history.size())));
             }
             loss.backward();
+            lap(tBackward);
             optimizer.step();
+            lap(tOptimizer);
             lossSum += value * double(indices.size());
             {
                 torch::NoGradGuard noGrad;
@@ -268,6 +282,7 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
                 correct += (out.back().argmax(1).eq(b.targets) & valid).sum().item<std::int64_t>();
                 frames += valid.sum().item<std::int64_t>();
             }
+            lap(tMetrics);
             if (progress)
                 progress({epoch, options.recipe.epochs, step + 1, steps, nullptr});
         }
@@ -276,13 +291,18 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
         record.trainLoss = lossSum / videos;
         record.learningRate = lr;
         record.trainAccuracy = 100.0 * double(correct) / double(std::max<qint64>(1, frames));
+        phase.start();
         if (validation)
             record.validation = evaluate(net, *validation, vocabulary, weights, lossOptions);
+        record.timing = QJsonObject{{QStringLiteral("data"), tData},       {QStringLiteral("forward"), tForward},
+                                    {QStringLiteral("backward"), tBackward}, {QStringLiteral("optimizer"), tOptimizer},
+                                    {QStringLiteral("metrics"), tMetrics},   {QStringLiteral("validation"), phase.nsecsElapsed() / 1e9}};
         record.seconds = timer.elapsed() / 1000.0;
         bundle.history.push_back(record);
         const bool last = epoch + 1 == options.recipe.epochs;
         bundle.state = last ? QStringLiteral("complete") : QStringLiteral("training");
         // Weights, then optimizer, then model.json: model.json only ever describes files on disk.
+        phase.start();
         auto weightsHash = ml::saveModule(*net, bundle.modelPath());
         if (!weightsHash)
             return Error{weightsHash.error()};
@@ -294,6 +314,7 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
                 return Error{optimizerHash.error()};
             bundle.files.insert(QStringLiteral("optimizer.pt"), *optimizerHash);
         }
+        bundle.history.back().timing.insert(QStringLiteral("checkpoint"), phase.nsecsElapsed() / 1e9);
         if (auto ok = bundle.writeJson(); !ok)
             return Error{ok.error()};
         if (last)

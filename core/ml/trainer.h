@@ -18,6 +18,7 @@ namespace xtas {
 struct TrainOptions {
     ModelConfig config;        // ignored when initialising from a bundle (its config is used)
     std::optional<bool> causal; // overrides config.causal, also of an initialising bundle
+    std::optional<QString> dropoutMasks; // overrides config.dropoutMasks, also of an initialising bundle
     TrainRecipe recipe;
     QString outDir;            // the bundle folder to write
     QString initBundle;        // fine-tune every parameter from this bundle
