@@ -337,8 +337,6 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
     // The dataset's own task model, once nothing of the old dataset is selected any more.
     if (QFileInfo::exists(QDir(ds.root).filePath(QStringLiteral("TASK.json"))))
         setTaskModel(QDir(ds.root).filePath(QStringLiteral("TASK.json")), nullptr, true);
-    else
-        detectStreamMistakes(m_session->overlays().keys());
     m_tree->expandToDepth(1);
     m_tree->resizeColumnToContents(DatasetTreeModel::FramesColumn);
     setWindowTitle(tr("%1[*] - XTAS Workbench").arg(QDir::toNativeSeparators(ds.root)));

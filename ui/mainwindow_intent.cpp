@@ -32,8 +32,6 @@ namespace xtas {
 
 namespace {
 
-QString mistakeTypeText(const QString &type) { return WorkbenchSession::mistakeTypeText(type); }
-
 // The Spans track of mistakes (stream frames); with `upTo` >= 0 only those raised by then.
 TimelineTrack mistakesTrack(const std::vector<Mistake> &mistakes, int offset, int length, int upTo)
 {
@@ -48,14 +46,14 @@ TimelineTrack mistakesTrack(const std::vector<Mistake> &mistakes, int offset, in
             shown.push_back(m);
     for (const Mistake &m : shown) {
         t.segments.push_back({m.start, std::max(m.start + 1, upTo >= 0 ? std::min(m.end, upTo + 1) : m.end), kUnlabelled});
-        t.spanTexts << QStringLiteral("%1 %2").arg(mistakeTypeText(m.type)).arg(m.score, 0, 'f', 2);
+        t.spanTexts << QStringLiteral("%1 %2").arg(WorkbenchSession::mistakeTypeText(m.type)).arg(m.score, 0, 'f', 2);
     }
     t.tooltip = [shown](int frame) {
         QStringList lines;
         for (const Mistake &m : shown)
             if (frame >= m.start && frame < m.end)
                 lines << MainWindow::tr("<b>%1</b> (score %2, raised at frame %3)<br>%4")
-                             .arg(mistakeTypeText(m.type).toHtmlEscaped()).arg(m.score, 0, 'f', 2).arg(m.detectedAt).arg(m.reason.toHtmlEscaped());
+                             .arg(WorkbenchSession::mistakeTypeText(m.type).toHtmlEscaped()).arg(m.score, 0, 'f', 2).arg(m.detectedAt).arg(m.reason.toHtmlEscaped());
         return lines.join(QStringLiteral("<br>"));
     };
     return t;
@@ -402,7 +400,7 @@ void MainWindow::editMistakeSpan(int index)
     from->setValue(item.mistake.start);
     to->setValue(item.mistake.end);
     auto *form = new QFormLayout(&dialog);
-    form->addRow(new QLabel(tr("%1: %2").arg(mistakeTypeText(item.mistake.type), item.mistake.reason)));
+    form->addRow(new QLabel(tr("%1: %2").arg(WorkbenchSession::mistakeTypeText(item.mistake.type), item.mistake.reason)));
     form->addRow(tr("First frame"), from);
     form->addRow(tr("End frame (exclusive)"), to);
     auto *buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);

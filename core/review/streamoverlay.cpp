@@ -151,7 +151,16 @@ Expected<std::optional<StreamOverlay>> loadStreamOverlay(const QString &predDir,
     return std::optional<StreamOverlay>(std::move(out));
 }
 
-Expected<void> saveStreamOverlay(const QString &dir, const StreamOverlay &overlay, const Vocabulary &vocabulary, const QString &bundle)
+Expected<void> saveOverlayFolderInfo(const QString &dir, const QString &bundle)
+{
+    if (!QDir().mkpath(dir))
+        return makeError(QStringLiteral("%1: cannot create the folder").arg(dir));
+    const QJsonObject info{{QStringLiteral("temperature"), 1.0}, {QStringLiteral("bundle"), QDir::cleanPath(bundle)},
+                           {QStringLiteral("written_by"), QStringLiteral("xtas-workbench")}};
+    return writeFileAtomically(QDir(dir).filePath(QStringLiteral("predictions.json")), QJsonDocument(info).toJson());
+}
+
+Expected<void> saveStreamOverlay(const QString &dir, const StreamOverlay &overlay, const Vocabulary &vocabulary)
 {
     if (!QDir().mkpath(dir))
         return makeError(QStringLiteral("%1: cannot create the folder").arg(dir));
@@ -192,10 +201,6 @@ Expected<void> saveStreamOverlay(const QString &dir, const StreamOverlay &overla
     } else {
         QFile::remove(file(".sets.npy"));
     }
-    const QJsonObject info{{QStringLiteral("temperature"), 1.0}, {QStringLiteral("bundle"), QDir::cleanPath(bundle)},
-                           {QStringLiteral("written_by"), QStringLiteral("xtas-workbench")}};
-    if (auto ok = writeFileAtomically(out.filePath(QStringLiteral("predictions.json")), QJsonDocument(info).toJson()); !ok)
-        return ok;
     // The labels last: loadStreamOverlay starts from them, so a stream is complete once they exist.
     return writeLabelFile(file(".txt"), overlay.prediction, vocabulary);
 }

@@ -55,9 +55,10 @@ Expected<std::optional<StreamOverlay>> loadStreamOverlay(const QString &predDir,
 
 // Writes `overlay` into `dir` in the layout loadStreamOverlay reads back (<stream>.txt, and where
 // known .logits.npy as log-probabilities with temperature 1, .confidence.npy, .setsize.npy,
-// .sets.npy), each file atomically; predictions.json records the bundle. The frames' probabilities
-// come back to within float rounding.
-Expected<void> saveStreamOverlay(const QString &dir, const StreamOverlay &overlay, const Vocabulary &vocabulary, const QString &bundle);
+// .sets.npy), each file atomically. The frames' probabilities come back to within float rounding.
+Expected<void> saveStreamOverlay(const QString &dir, const StreamOverlay &overlay, const Vocabulary &vocabulary);
+// predictions.json of such a folder: temperature 1 and the bundle that made the predictions.
+Expected<void> saveOverlayFolderInfo(const QString &dir, const QString &bundle);
 
 // suggestions.json of `xtas vlm`: stream name -> its suggestions. Errors name the file.
 Expected<QHash<QString, std::vector<VlmSuggestionView>>> loadVlmSuggestions(const QString &path, const Vocabulary &vocabulary);

@@ -103,7 +103,6 @@ void WorkbenchSession::openDataset(Dataset dataset, const QString &preferredBund
     setOverlays(std::move(overlays));
     if (!problems.isEmpty())
         Q_EMIT problem(problems.front());
-    Q_EMIT datasetOpened();
 }
 
 Expected<void> WorkbenchSession::reloadDatasetFiles()
@@ -211,9 +210,12 @@ void WorkbenchSession::setOverlays(std::vector<StreamOverlay> overlays, bool kee
     if (overlays.empty())
         return;
     QStringList streams;
+    if (keep) // once for the folder: which bundle, temperature 1
+        if (auto ok = saveOverlayFolderInfo(keptPredictionsFolder(m_dataset.root), m_bundle); !ok)
+            Q_EMIT problem(ok.error());
     for (StreamOverlay &o : overlays) {
         if (keep)
-            if (auto ok = saveStreamOverlay(keptPredictionsFolder(m_dataset.root), o, m_dataset.vocabulary, m_bundle); !ok)
+            if (auto ok = saveStreamOverlay(keptPredictionsFolder(m_dataset.root), o, m_dataset.vocabulary); !ok)
                 Q_EMIT problem(tr("The prediction of %1 is shown but not kept: %2").arg(o.stream, ok.error()));
         o.attachSuggestions(m_suggestions.value(o.stream));
         streams << o.stream;

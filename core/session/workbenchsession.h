@@ -125,7 +125,6 @@ public:
     JobQueue *jobs() const { return m_jobs; }
 
 Q_SIGNALS:
-    void datasetOpened();
     void overlaysChanged(const QStringList &streams); // predictions, suggestions or mistakes of these streams
     void bundleChanged();
     void reviewRebuilt();                         // a new queue (items may have moved)
