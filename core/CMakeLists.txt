@@ -67,6 +67,7 @@ add_library(xtas_core STATIC
   intent/intenttracker.h intent/intenttracker.cpp
   intent/anticipation.h intent/anticipation.cpp
   intent/framepacer.h
+  experiments/parallelplanrunner.h experiments/parallelplanrunner.cpp
 )
 target_include_directories(xtas_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(xtas_core PUBLIC Qt6::Core Qt6::Gui Qt6::Network PRIVATE ${OpenCV_LIBS} Eigen3::Eigen)

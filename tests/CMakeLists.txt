@@ -23,7 +23,7 @@ set(XTAS_CORE_TESTS
   test_segments test_vocabulary test_labelfile test_npy test_dataset test_annotationdocument
   test_annotationeditor test_validator test_synth test_scenerenderer test_videoframereader
   test_metrics test_intent test_anticipation test_uncertainty test_vlm test_vlmclient test_vlmcorrection
-  test_interchange test_agreement test_session)
+  test_interchange test_agreement test_session test_parallel_plan_runner)
 
 xtas_add_test(test_segments SOURCES test_segments.cpp LIBS xtas_core)
 xtas_add_test(test_vocabulary SOURCES test_vocabulary.cpp LIBS xtas_core)
@@ -88,6 +88,7 @@ get_filename_component(XTAS_QM_DIR "${XTAS_FIRST_QM}" DIRECTORY)
 target_compile_definitions(test_translations PRIVATE XTAS_LUPDATE="$<TARGET_FILE:Qt6::lupdate>" XTAS_QM_DIR="${XTAS_QM_DIR}")
 add_dependencies(test_translations xtas-workbench)
 
+xtas_add_test(test_parallel_plan_runner SOURCES test_parallel_plan_runner.cpp LIBS xtas_core)
 xtas_add_test(test_experiment_plan SOURCES test_experiment_plan.cpp LIBS xtas_ml)
 add_dependencies(test_experiment_plan xtas)
 xtas_add_test(test_architecture_experiment SOURCES test_architecture_experiment.cpp LIBS xtas_ml)

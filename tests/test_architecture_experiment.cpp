@@ -144,6 +144,29 @@ private Q_SLOTS:
         QCOMPARE(runs.size(), 4);
         for (const QJsonValue &v : runs)
             QCOMPARE(v.toObject().value(QStringLiteral("wave")).toInt(), 1);
+
+        // --dropout-masks fast goes into the canonical command (the default is left out above).
+        const QString fastDir = path(QStringLiteral("slurm-fast"));
+        const Run fast = runXtas(args() << QStringLiteral("--dropout-masks") << QStringLiteral("fast") << QStringLiteral("--slurm") << fastDir
+                                        << QStringLiteral("--no-submit"));
+        QVERIFY2(fast.code == 0, qPrintable(fast.err));
+        QVERIFY2(xtas::test::readFile(QDir(fastDir).filePath(QStringLiteral("submit.sbatch"))).contains("--archs tcn,mstcnpp10 --dropout-masks fast --threads 1"),
+                 qPrintable(fastDir));
+    }
+
+    void dropoutMasksOfTheRows()
+    {
+        // --dropout-masks reaches the rows with TCN layers; bilstm and asformer have none, so their
+        // configs (and run options) stay as they are and their runs are shared.
+        xtas::ArchitectureOptions o;
+        o.dropoutMasks = QStringLiteral("fast");
+        const std::vector<xtas::ArchitectureRow> rows = xtas::selectedArchitectureRows(o);
+        QCOMPARE(int(rows.size()), 6);
+        for (const xtas::ArchitectureRow &row : rows) {
+            const bool tcn = row.config.arch != QLatin1String("bilstm") && row.config.arch != QLatin1String("asformer");
+            QCOMPARE(row.config.dropoutMasks, tcn ? QStringLiteral("fast") : QStringLiteral("torch"));
+        }
+        QCOMPARE(xtas::architectureRows()[1].config.dropoutMasks, QStringLiteral("torch")); // the table's rows are unchanged
     }
 
     void table()

@@ -2,8 +2,10 @@
 // --slurm --no-submit writes (arrays, dependency wiring, --run-index, threads), --run-index runs
 // and --collect (a missing run is named, exit 1; the collected table equals a local run's), for
 // the transfer and the intention experiment (its plan's waves and dependencies too),
-// xtas extract --shard i/n (every stream in exactly one shard, deterministic; usage errors), and
-// --device (cpu works; cuda is refused on a LibTorch without CUDA).
+// --jobs N (the runs as child processes, the same table as in process; a failed run stops the
+// launching; usage errors), --dropout-masks as a run option (not reused, refused by collect, in the
+// commands), xtas extract --shard i/n (every stream in exactly one shard, deterministic; usage
+// errors), and --device (cpu works; cuda is refused on a LibTorch without CUDA).
 #include "data/dataset.h"
 #include "experiments/intentionexperiment.h"
 #include "ml/device.h"
@@ -123,6 +125,122 @@ private Q_SLOTS:
         r = runXtas(other << QStringLiteral("--collect") << byIndex);
         QCOMPARE(r.code, 1);
         QVERIFY2(r.err.contains(QLatin1String("6 of 6 runs")) && r.err.contains(QLatin1String("epochs 1, not 2")), qPrintable(r.err));
+    }
+
+    void jobsGiveTheLocalTable()
+    {
+        // --jobs 2: the runs as child processes (two at a time, fine-tuning after its pretraining),
+        // the same table as --jobs 1 with the same --threads.
+        QStringList oneSeed = transferArgs();
+        oneSeed[5] = QStringLiteral("1");
+        const QString one = path(QStringLiteral("jobs-1")), two = path(QStringLiteral("jobs-2"));
+        Run r = runXtas(QStringList(oneSeed) << QStringLiteral("--jobs") << QStringLiteral("1") << QStringLiteral("--out") << one);
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QVERIFY2(!r.err.contains(QLatin1String("[hand_only_s1]")), qPrintable(r.err)); // in process
+        r = runXtas(QStringList(oneSeed) << QStringLiteral("--jobs") << QStringLiteral("2") << QStringLiteral("--out") << two);
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QVERIFY2(r.err.contains(QLatin1String("1 seeds x 3 runs, 1 epochs, 2 runs at a time with 1 threads each on cpu")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("[hand_only_s1] Hand-Only, seed 1: training -> %1/bundles/hand_only_s1").arg(two)), qPrintable(r.err));
+        const qsizetype handDone = r.err.indexOf(QLatin1String("run 0 of 3 (hand_only_s1): done"));
+        const qsizetype fineTuning = r.err.indexOf(QLatin1String("run 2 of 3 (human_to_robot_s1): started"));
+        QVERIFY2(handDone >= 0 && fineTuning > handDone, qPrintable(r.err));
+        QVERIFY2(r.out.startsWith(QLatin1String("# Human-to-robot transfer")), qPrintable(r.out));
+        for (const QString &file : {QStringLiteral("transfer.json"), QStringLiteral("transfer.md"), QStringLiteral("transfer.csv")}) {
+            const QByteArray a = xtas::test::readFile(QDir(one).filePath(file));
+            QVERIFY2(!a.isEmpty(), qPrintable(file));
+            QCOMPARE(QString::fromUtf8(a).replace(one, two), QString::fromUtf8(xtas::test::readFile(QDir(two).filePath(file))));
+        }
+        // Rerunning reuses every finished run.
+        r = runXtas(QStringList(oneSeed) << QStringLiteral("--jobs") << QStringLiteral("2") << QStringLiteral("--out") << two);
+        QVERIFY2(r.code == 0 && r.err.count(QLatin1String(": reusing the finished ")) == 3 && !r.err.contains(QLatin1String("training ->")), qPrintable(r.err));
+
+        // A run that fails (no such dataset): the running ones end, nothing more starts, the failed
+        // run is named with its last lines, exit 1.
+        QStringList noData = oneSeed;
+        noData[3] = path(QStringLiteral("no-such-dataset"));
+        r = runXtas(noData << QStringLiteral("--jobs") << QStringLiteral("2") << QStringLiteral("--out") << path(QStringLiteral("jobs-fail")));
+        QCOMPARE(r.code, 1);
+        // Both runs of the first pair fail; whichever ended first is the error, the other is named.
+        const bool handFirst = r.err.contains(QLatin1String("xtas experiment transfer: run 0 of 3 (hand_only_s1) failed (exit code 1); its last lines:\n"));
+        QVERIFY2(handFirst || r.err.contains(QLatin1String("xtas experiment transfer: run 1 of 3 (robot_only_s1) failed (exit code 1); its last lines:\n")),
+                 qPrintable(r.err));
+        QVERIFY2(r.err.contains(handFirst ? QLatin1String("Also failed: robot_only_s1.") : QLatin1String("Also failed: hand_only_s1.")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QLatin1String("no-such-dataset")) && r.err.contains(QLatin1String("0 of 3 runs finished; nothing more was started")), qPrintable(r.err));
+        QVERIFY2(!r.err.contains(QLatin1String("(human_to_robot_s1): started")), qPrintable(r.err));
+        QVERIFY(!QFileInfo::exists(path(QStringLiteral("jobs-fail/transfer.md"))));
+
+        // Usage errors: --jobs below 1, or with --slurm, --collect or --run-index.
+        const QStringList jobs2{QStringLiteral("--jobs"), QStringLiteral("2")};
+        for (const QStringList &extra : {QStringList{QStringLiteral("--jobs"), QStringLiteral("0"), QStringLiteral("--out"), two},
+                                         QStringList{QStringLiteral("--jobs"), QStringLiteral("x"), QStringLiteral("--out"), two},
+                                         QStringList(jobs2) << QStringLiteral("--collect") << two,
+                                         QStringList(jobs2) << QStringLiteral("--slurm") << path(QStringLiteral("jobs-slurm")) << QStringLiteral("--no-submit"),
+                                         QStringList(jobs2) << QStringLiteral("--out") << two << QStringLiteral("--run-index") << QStringLiteral("0")}) {
+            r = runXtas(QStringList(oneSeed) << extra);
+            QVERIFY2(r.code == 2 && r.err.contains(QLatin1String("--jobs")), qPrintable(extra.join(QLatin1Char(' ')) + QLatin1String(": ") + r.err));
+        }
+        QVERIFY(!QFileInfo::exists(path(QStringLiteral("jobs-slurm"))));
+    }
+
+    void dropoutMasksAreARunOption()
+    {
+        // --dropout-masks is part of every run's options: a finished run made with torch masks is
+        // trained again by a fast-masks experiment, collect refuses a run made with other masks
+        // (a record from before the option counts as torch), and the commands say it.
+        QStringList torch = transferArgs();
+        torch[5] = QStringLiteral("1");
+        const QStringList fast = QStringList(torch) << QStringLiteral("--dropout-masks") << QStringLiteral("fast");
+        const QString dir = path(QStringLiteral("masks"));
+        const auto runIndex = [&](const QStringList &args, int i) {
+            return runXtas(QStringList(args) << QStringLiteral("--out") << dir << QStringLiteral("--run-index") << QString::number(i));
+        };
+        const auto json = [&](const QString &file) { return QJsonDocument::fromJson(xtas::test::readFile(QDir(dir).filePath(file))).object(); };
+        const auto masksOf = [&](const QString &bundle) {
+            return json(QStringLiteral("bundles/%1/model.json").arg(bundle)).value(QStringLiteral("config")).toObject().value(QStringLiteral("dropout_masks")).toString();
+        };
+        Run r = runIndex(torch, 0);
+        QVERIFY2(r.code == 0 && r.err.contains(QLatin1String("Hand-Only, seed 1: training ->")), qPrintable(r.err));
+        QCOMPARE(masksOf(QStringLiteral("hand_only_s1")), QStringLiteral("torch"));
+        QCOMPARE(json(QStringLiteral("runs/hand_only_s1.json")).value(QStringLiteral("dropout_masks")).toString(), QStringLiteral("torch"));
+        QVERIFY(!json(QStringLiteral("runs/hand_only_s1.json")).value(QStringLiteral("command")).toString().contains(QLatin1String("--dropout-masks")));
+        // Fine-tuning with fast masks from a source trained with torch's: the run's masks, not the source's.
+        r = runIndex(fast, 2);
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QCOMPARE(masksOf(QStringLiteral("human_to_robot_s1")), QStringLiteral("fast"));
+        QVERIFY2(json(QStringLiteral("runs/human_to_robot_s1.json")).value(QStringLiteral("command")).toString().contains(QLatin1String(" --dropout-masks fast --init ")),
+                 qPrintable(json(QStringLiteral("runs/human_to_robot_s1.json")).value(QStringLiteral("command")).toString()));
+        // The finished torch-masks Hand-Only run is not reused with fast masks.
+        r = runIndex(fast, 0);
+        QVERIFY2(r.code == 0 && r.err.contains(QLatin1String("Hand-Only, seed 1: training ->")) && !r.err.contains(QLatin1String("reusing")), qPrintable(r.err));
+        QCOMPARE(masksOf(QStringLiteral("hand_only_s1")), QStringLiteral("fast"));
+        const QJsonObject record = json(QStringLiteral("runs/hand_only_s1.json"));
+        QCOMPARE(record.value(QStringLiteral("dropout_masks")).toString(), QStringLiteral("fast"));
+        QVERIFY(record.value(QStringLiteral("command")).toString().contains(QLatin1String("--dropout-masks fast --out ")));
+        // ... and the same options again reuse it.
+        r = runIndex(fast, 0);
+        QVERIFY2(r.code == 0 && r.err.contains(QLatin1String("Hand-Only, seed 1: reusing the finished")), qPrintable(r.err));
+        // Collect with torch masks refuses the fast runs.
+        r = runXtas(QStringList(torch) << QStringLiteral("--collect") << dir);
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.err.contains(QLatin1String("3 of 3 runs")) && r.err.contains(QLatin1String("hand_only_s1 (run 0: ")) &&
+                     r.err.contains(QLatin1String("dropout_masks fast, not torch")),
+                 qPrintable(r.err));
+        // A record without the field (written before the option) counts as torch masks.
+        QJsonObject old = record;
+        old.remove(QStringLiteral("dropout_masks"));
+        xtas::test::writeFile(QDir(dir).filePath(QStringLiteral("runs/hand_only_s1.json")), QJsonDocument(old).toJson());
+        r = runXtas(QStringList(fast) << QStringLiteral("--collect") << dir);
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.err.contains(QLatin1String("hand_only_s1 (run 0: ")) && r.err.contains(QLatin1String("dropout_masks torch, not fast")), qPrintable(r.err));
+        r = runXtas(QStringList(torch) << QStringLiteral("--collect") << dir);
+        QVERIFY2(r.code == 1 && !r.err.contains(QLatin1String("hand_only_s1 (run 0: ")) && r.err.contains(QLatin1String("2 of 3 runs")), qPrintable(r.err));
+        // The reproduction command of the scripts (and reports) carries it; the default is left out.
+        const QString scripts = path(QStringLiteral("masks-slurm"));
+        r = runXtas(QStringList(fast) << QStringLiteral("--slurm") << scripts << QStringLiteral("--no-submit"));
+        QVERIFY2(r.code == 0 && r.out.contains(QLatin1String("--arch mstcnpp --dropout-masks fast --threads 1 --device cpu --collect")), qPrintable(r.out));
+        QVERIFY(xtas::test::readFile(QDir(scripts).filePath(QStringLiteral("submit.sbatch"))).contains("--dropout-masks fast --threads 1"));
+        r = runXtas(QStringList(torch) << QStringLiteral("--dropout-masks") << QStringLiteral("bernoulli") << QStringLiteral("--out") << dir);
+        QVERIFY2(r.code == 2 && r.err.contains(QLatin1String("--dropout-masks: expected torch or fast")), qPrintable(r.err));
     }
 
     void intentionPlanWaves()

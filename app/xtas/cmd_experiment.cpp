@@ -6,13 +6,14 @@
 #include "experiments/experimentplan.h"
 #include "experiments/intentionexperiment.h"
 #include "experiments/mistakesexperiment.h"
+#include "experiments/parallelplanrunner.h"
 #include "experiments/transferexperiment.h"
 #include "ml/device.h"
 #include "ml/trainer.h"
 
-#include <QFileInfo>
-
 #include <QCoreApplication>
+#include <QFileInfo>
+#include <QThread>
 
 #include <algorithm>
 #include <functional>
@@ -42,6 +43,30 @@ std::optional<int> parseSeeds(const QCommandLineParser &parser, const QString &c
     return std::nullopt;
 }
 
+// --dropout-masks KIND, for the layers `which` names.
+QCommandLineOption dropoutMasksOption(const QString &which)
+{
+    return {QStringLiteral("dropout-masks"), QStringLiteral("How training draws the dropout masks of %1: torch (default) or fast\n"
+                                                            "(16-bit draws, several times cheaper on CPU; README, Benchmarks). Part of every\n"
+                                                            "run's options: runs made with the other kind are trained again.").arg(which),
+            QStringLiteral("KIND")};
+}
+
+// --dropout-masks torch|fast into `masks` (unchanged when the option is absent); a usage error otherwise.
+std::optional<int> parseDropoutMasks(const QCommandLineParser &parser, const QString &command, QString *masks)
+{
+    if (!parser.isSet(QStringLiteral("dropout-masks")))
+        return std::nullopt;
+    const QString value = parser.value(QStringLiteral("dropout-masks"));
+    if (value != QLatin1String("torch") && value != QLatin1String("fast"))
+        return usageError(parser, command, QStringLiteral("--dropout-masks: expected torch or fast, got \"%1\"").arg(value));
+    *masks = value;
+    return std::nullopt;
+}
+
+// The canonical value of --dropout-masks: empty (left out) for the default.
+QString masksArgument(const QString &masks) { return masks == ModelConfig().dropoutMasks ? QString() : masks; }
+
 // --collect: the table on stdout, or which runs are missing (exit 1).
 template <typename Report>
 int printCollected(const Expected<Report> &report, const QString &cmd)
@@ -61,9 +86,14 @@ const auto logLine = [](const QString &line) {
     err().flush();
 };
 
-// The cluster options of an experiment: --slurm DIR, --sbatch-option, --no-submit, --run-index, --collect DIR.
+// The cluster options of an experiment: --slurm DIR, --sbatch-option, --no-submit, --run-index, --collect DIR,
+// and --jobs N for a local run.
 void addClusterOptions(QCommandLineParser &parser)
 {
+    parser.addOption({QStringLiteral("jobs"), QStringLiteral("Local run: up to N runs of the plan at once, each a child process (this xtas with\n"
+                                                             "--run-index I) with --threads T: --threads, or else cores / N (at least 1).\n"
+                                                             "1 (default): every run in this process, one after another."),
+                      QStringLiteral("N")});
     parser.addOption({QStringLiteral("slurm"), QStringLiteral("Write DIR/submit.sbatch (a Slurm job array, one task per run; later waves in\n"
                                                               "DIR/submit_2.sbatch ... after it) and submit it with sbatch (DIR is the --out folder)."),
                       QStringLiteral("DIR")});
@@ -82,11 +112,13 @@ struct ClusterMode {
     bool noSubmit = false;
     int runIndex = -1;
     bool collect = false;
+    int jobs = 1;          // --jobs: runs at a time, as child processes when > 1
 };
 
 // --out / --slurm / --collect name the folder (one of them, or the same one); --run-index goes with
-// --out. A usage error (2) otherwise.
-std::optional<int> parseClusterMode(const QCommandLineParser &parser, const QString &cmd, int threads, ClusterMode *mode)
+// --out; --jobs with a local run, where N > 1 without --threads sets `threads` to cores / N (at
+// least 1), the count each run uses and the report's command says. A usage error (2) otherwise.
+std::optional<int> parseClusterMode(const QCommandLineParser &parser, const QString &cmd, int *threads, ClusterMode *mode)
 {
     const QStringList dirs{QStringLiteral("out"), QStringLiteral("slurm"), QStringLiteral("collect")};
     QString dir;
@@ -118,9 +150,19 @@ std::optional<int> parseClusterMode(const QCommandLineParser &parser, const QStr
         return usageError(parser, cmd, QStringLiteral("--slurm, --collect and --run-index go alone"));
     if ((mode->noSubmit || !mode->sbatchOptions.isEmpty()) && mode->slurmDir.isEmpty())
         return usageError(parser, cmd, QStringLiteral("--no-submit and --sbatch-option go with --slurm DIR"));
-    if (!mode->slurmDir.isEmpty() && threads <= 0)
+    if (!mode->slurmDir.isEmpty() && *threads <= 0)
         return usageError(parser, cmd, QStringLiteral("--slurm needs --threads N: each task's --cpus-per-task, fixed so that torch is deterministic "
                                                       "and the table equals a local run's with the same --threads"));
+    if (parser.isSet(QStringLiteral("jobs"))) {
+        if (modes > 0)
+            return usageError(parser, cmd, QStringLiteral("--jobs goes with a local run (--out DIR), not with --slurm, --collect or --run-index"));
+        bool ok = false;
+        mode->jobs = parser.value(QStringLiteral("jobs")).toInt(&ok);
+        if (!ok || mode->jobs < 1)
+            return usageError(parser, cmd, QStringLiteral("--jobs: expected how many runs at a time (1, 2, ...), got \"%1\"").arg(parser.value(QStringLiteral("jobs"))));
+        if (mode->jobs > 1 && *threads <= 0)
+            *threads = std::max(1, QThread::idealThreadCount() / mode->jobs);
+    }
     (void)given;
     return std::nullopt;
 }
@@ -176,8 +218,25 @@ int submitToSlurm(const ExperimentPlan &plan, const ClusterMode &mode, const QSt
 
 using RunLog = std::function<void(const QString &)>;
 
+// --jobs N > 1: the plan's runs as child processes, `arguments` (canonical, with --threads) plus
+// --run-index I, at most N at a time; every child line goes to the log prefixed with its run.
+Expected<void> runInChildren(const ExperimentPlan &plan, const QStringList &arguments, int jobs, int threads)
+{
+    QProcessEnvironment environment = QProcessEnvironment::systemEnvironment();
+    environment.insert(QStringLiteral("OMP_NUM_THREADS"), QString::number(threads)); // as a Slurm task gets
+    ParallelPlanOptions options;
+    options.jobs = jobs;
+    options.log = logLine;
+    options.cancel = &interruptFlag();
+    options.start = processStarter(
+        QCoreApplication::applicationFilePath(),
+        [arguments](int i) { return QStringList(arguments) << QStringLiteral("--run-index") << QString::number(i); }, environment);
+    return runPlanInParallel(plan, options);
+}
+
 // After an experiment's options: --slurm writes (and submits) the scripts, --collect prints the
-// table, --run-index runs one run of the plan, and otherwise every run in order then collect.
+// table, --run-index runs one run of the plan, --jobs N > 1 runs them as N child processes at a
+// time then collects, and otherwise every run in order then collect.
 // `runs` says what a local run is ("2 seeds x 3 runs") for its first line.
 template <typename Report>
 int runPlanned(const QCommandLineParser &parser, const QString &cmd, const ExperimentPlan &plan, const ClusterMode &mode, const QStringList &arguments,
@@ -204,6 +263,16 @@ int runPlanned(const QCommandLineParser &parser, const QString &cmd, const Exper
         out() << plan.runs[std::size_t(mode.runIndex)].name << ": done\n";
         out().flush();
         return 0;
+    }
+    if (mode.jobs > 1) {
+        err() << "xtas " << cmd << ": " << runs << ", " << epochs << " epochs, " << mode.jobs << " runs at a time with " << threads << " threads each on "
+              << computeDevice() << "\n";
+        err().flush();
+        if (auto ok = runInChildren(plan, arguments, mode.jobs, threads); !ok) {
+            err() << "xtas " << cmd << ": " << ok.error() << "\n";
+            return interruptFlag().load() ? 130 : 1;
+        }
+        return printCollected(collect(), cmd);
     }
     err() << "xtas " << cmd << ": " << runs << ", " << epochs << " epochs, " << used << " threads on " << computeDevice() << "\n";
     err().flush();
@@ -232,6 +301,7 @@ int runTransfer(const QStringList &args)
     parser.addOption({QStringLiteral("epochs"), QStringLiteral("Epochs of every run (100)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("batch"), QStringLiteral("Videos per step (1)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("arch"), QStringLiteral("Architecture (mstcnpp)."), QStringLiteral("A")});
+    parser.addOption(dropoutMasksOption(QStringLiteral("the TCN layers")));
     parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("out"), QStringLiteral("Output folder."), QStringLiteral("DIR")});
     parser.addOption({QStringLiteral("vlm"), QStringLiteral("Add the + VLM row: an endpoint, or simulate:accuracy=0.6."), QStringLiteral("URL")});
@@ -252,12 +322,14 @@ int runTransfer(const QStringList &args)
     if (!ModelConfig::architectures().contains(arch))
         return usageError(parser, cmd, QStringLiteral("--arch: unknown architecture"));
     o.config = ModelConfig::defaults(arch);
+    if (auto code = parseDropoutMasks(parser, cmd, &o.config.dropoutMasks))
+        return *code;
     int threads = 0;
     if (!intOption(parser, QStringLiteral("epochs"), 1, 100000, &o.epochs) || !intOption(parser, QStringLiteral("batch"), 1, 1024, &o.batchSize) ||
         !intOption(parser, QStringLiteral("threads"), 1, 1024, &threads))
         return 2;
     ClusterMode mode;
-    if (auto code = parseClusterMode(parser, cmd, threads, &mode))
+    if (auto code = parseClusterMode(parser, cmd, &threads, &mode))
         return *code;
     o.outDir = mode.outDir;
     if (auto code = applyDevice(parser, cmd))
@@ -268,7 +340,8 @@ int runTransfer(const QStringList &args)
     const QStringList arguments = canonicalArguments(QStringLiteral("transfer"),
         {{QStringLiteral("data"), o.dataset}, {QStringLiteral("seeds"), seedList.join(QLatin1Char(','))},
          {QStringLiteral("epochs"), QString::number(o.epochs)}, {QStringLiteral("batch"), QString::number(o.batchSize)},
-         {QStringLiteral("arch"), arch}, {QStringLiteral("threads"), threads > 0 ? QString::number(threads) : QString()},
+         {QStringLiteral("arch"), arch}, {QStringLiteral("dropout-masks"), masksArgument(o.config.dropoutMasks)},
+         {QStringLiteral("threads"), threads > 0 ? QString::number(threads) : QString()},
          {QStringLiteral("device"), computeDevice()}, {QStringLiteral("vlm"), o.vlmEndpoint}, {QStringLiteral("vlm-model"), o.vlmModel}},
         o.outDir);
     o.commandLine = QStringLiteral("xtas ") + arguments.join(QLatin1Char(' '));
@@ -296,6 +369,7 @@ int runArchitectures(const QStringList &args)
     parser.addOption({QStringLiteral("epochs"), QStringLiteral("Epochs of every run (100)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("archs"), QStringLiteral("Comma-separated rows (all: %1); the table keeps its order.").arg(architectureRowIds().join(QLatin1Char(','))),
                       QStringLiteral("LIST")});
+    parser.addOption(dropoutMasksOption(QStringLiteral("the rows with TCN layers (tcn, mstcnpp*)")));
     parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("out"), QStringLiteral("Output folder."), QStringLiteral("DIR")});
     addClusterOptions(parser);
@@ -307,6 +381,8 @@ int runArchitectures(const QStringList &args)
     ArchitectureOptions o;
     o.dataset = QFileInfo(parser.value(QStringLiteral("data"))).absoluteFilePath();
     if (auto code = parseSeeds(parser, cmd, &o.seeds))
+        return *code;
+    if (auto code = parseDropoutMasks(parser, cmd, &o.dropoutMasks))
         return *code;
     if (parser.isSet(QStringLiteral("archs"))) {
         o.rows.clear();
@@ -324,7 +400,7 @@ int runArchitectures(const QStringList &args)
     if (!intOption(parser, QStringLiteral("epochs"), 1, 100000, &o.epochs) || !intOption(parser, QStringLiteral("threads"), 1, 1024, &threads))
         return 2;
     ClusterMode mode;
-    if (auto code = parseClusterMode(parser, cmd, threads, &mode))
+    if (auto code = parseClusterMode(parser, cmd, &threads, &mode))
         return *code;
     o.outDir = mode.outDir;
     // Only the rows asked for: a build without an architecture runs the others (collect only reads the records).
@@ -340,6 +416,7 @@ int runArchitectures(const QStringList &args)
     const QStringList arguments = canonicalArguments(QStringLiteral("architectures"),
         {{QStringLiteral("data"), o.dataset}, {QStringLiteral("seeds"), seedList.join(QLatin1Char(','))},
          {QStringLiteral("epochs"), QString::number(o.epochs)}, {QStringLiteral("archs"), o.rows.join(QLatin1Char(','))},
+         {QStringLiteral("dropout-masks"), masksArgument(o.dropoutMasks)},
          {QStringLiteral("threads"), threads > 0 ? QString::number(threads) : QString()}, {QStringLiteral("device"), computeDevice()}},
         o.outDir);
     o.commandLine = QStringLiteral("xtas ") + arguments.join(QLatin1Char(' '));
@@ -427,7 +504,7 @@ int runIntention(const QStringList &args)
     if (!intOption(parser, QStringLiteral("epochs"), 1, 100000, &o.epochs) || !intOption(parser, QStringLiteral("threads"), 1, 1024, &threads))
         return 2;
     ClusterMode mode;
-    if (auto code = parseClusterMode(parser, cmd, threads, &mode))
+    if (auto code = parseClusterMode(parser, cmd, &threads, &mode))
         return *code;
     o.outDir = mode.outDir;
     if (auto code = applyDevice(parser, cmd))

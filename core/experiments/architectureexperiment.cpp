@@ -59,10 +59,17 @@ QJsonObject runKey(const ArchitectureOptions &options, const RunSpec &run)
                     {QStringLiteral("epochs"), options.epochs}};
     const QJsonObject config = run.row.config.toJson();
     for (const QString &k : {QStringLiteral("arch"), QStringLiteral("stages"), QStringLiteral("layers_pg"), QStringLiteral("layers_r"),
-                             QStringLiteral("feature_maps"), QStringLiteral("dropout"), QStringLiteral("channel_masking")})
+                             QStringLiteral("feature_maps"), QStringLiteral("dropout"), QStringLiteral("channel_masking"),
+                             QStringLiteral("dropout_masks")})
         key.insert(k, config.value(k));
     return key;
 }
+
+// What a record written before a key field existed counts as.
+const QJsonObject kKeyDefaults{{QStringLiteral("dropout_masks"), QStringLiteral("torch")}};
+
+// The architectures whose layers draw dropout masks the ModelConfig::dropoutMasks way (segmentationnet.cpp).
+bool hasTcnLayers(const QString &arch) { return arch != QLatin1String("bilstm") && arch != QLatin1String("asformer"); }
 
 // `xtas train` options that give the row's config from ModelConfig::defaults(arch).
 QString trainArchitectureOptions(const ModelConfig &c)
@@ -79,6 +86,8 @@ QString trainArchitectureOptions(const ModelConfig &c)
         s += QStringLiteral(" --maps %1").arg(c.featureMaps);
     if (c.dropout != d.dropout)
         s += QStringLiteral(" --dropout %1").arg(c.dropout);
+    if (c.dropoutMasks != d.dropoutMasks)
+        s += QStringLiteral(" --dropout-masks %1").arg(c.dropoutMasks);
     return s;
 }
 
@@ -150,9 +159,12 @@ QString unavailableArchitectures(const QStringList &ids, const QStringList &avai
 std::vector<ArchitectureRow> selectedArchitectureRows(const ArchitectureOptions &options)
 {
     std::vector<ArchitectureRow> rows;
-    for (const ArchitectureRow &row : architectureRows())
-        if (options.rows.contains(row.id))
+    for (ArchitectureRow row : architectureRows())
+        if (options.rows.contains(row.id)) {
+            if (hasTcnLayers(row.config.arch))
+                row.config.dropoutMasks = options.dropoutMasks;
             rows.push_back(row);
+        }
     return rows;
 }
 
@@ -180,7 +192,7 @@ Expected<void> runArchitectureRun(const ArchitectureOptions &options, int index,
     const QString bundle = bundlePath(options, run.name);
     const QString recordPath = runFile(options, run.name);
     const QJsonObject key = runKey(options, run);
-    if (finishedRunRecord(recordPath, key, bundle).problem.isEmpty()) {
+    if (finishedRunRecord(recordPath, key, bundle, kKeyDefaults).problem.isEmpty()) {
         log(QStringLiteral("%1: skipped, %2 is there with the same options and weights").arg(what, recordPath));
         return {};
     }
@@ -261,7 +273,7 @@ Expected<ArchitectureReport> collectArchitectureExperiment(const ArchitectureOpt
     QStringList missing;
     for (std::size_t i = 0; i < runs.size(); ++i) {
         const RunSpec &run = runs[i];
-        const RunRecord record = finishedRunRecord(runFile(options, run.name), runKey(options, run), bundlePath(options, run.name));
+        const RunRecord record = finishedRunRecord(runFile(options, run.name), runKey(options, run), bundlePath(options, run.name), kKeyDefaults);
         if (!record.problem.isEmpty()) {
             missing << QStringLiteral("%1 (run %2: %3)").arg(run.name).arg(i).arg(record.problem);
             continue;

@@ -49,6 +49,9 @@ struct ArchitectureOptions {
     std::vector<std::uint64_t> seeds{42, 123, 456};
     int epochs = 100;
     QStringList rows = architectureRowIds(); // the selection; the plan takes them in table order
+    // ModelConfig::dropoutMasks of the rows with TCN layers (tcn, mstcnpp*; bilstm and asformer
+    // have none), part of their runs' options.
+    QString dropoutMasks = QStringLiteral("torch");
     QString outDir;
     QString commandLine; // how the experiment was started, recorded in the reports
 };
@@ -67,7 +70,7 @@ struct ArchitectureReport {
     QByteArray json;
 };
 
-// The selected rows in table order.
+// The selected rows in table order, with options.dropoutMasks in the configs of the rows with TCN layers.
 std::vector<ArchitectureRow> selectedArchitectureRows(const ArchitectureOptions &options);
 
 // One run per selected row and seed, all in wave 1.

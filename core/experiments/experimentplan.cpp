@@ -58,7 +58,7 @@ QByteArray ExperimentPlan::toJson() const
     return QJsonDocument(QJsonObject{{QStringLiteral("experiment"), experiment}, {QStringLiteral("runs"), list}}).toJson(QJsonDocument::Indented);
 }
 
-RunRecord readRunRecord(const QString &path, const QJsonObject &key)
+RunRecord readRunRecord(const QString &path, const QJsonObject &key, const QJsonObject &defaults)
 {
     RunRecord r;
     auto bytes = readWholeFile(path, 16 << 20);
@@ -74,9 +74,11 @@ RunRecord readRunRecord(const QString &path, const QJsonObject &key)
         return r;
     }
     QStringList other;
-    for (auto it = key.begin(); it != key.end(); ++it)
-        if (r.json.value(it.key()) != it.value())
-            other << QStringLiteral("%1 %2, not %3").arg(it.key(), r.json.value(it.key()).toVariant().toString(), it.value().toVariant().toString());
+    for (auto it = key.begin(); it != key.end(); ++it) {
+        const QJsonValue have = r.json.contains(it.key()) ? r.json.value(it.key()) : defaults.value(it.key());
+        if (have != it.value())
+            other << QStringLiteral("%1 %2, not %3").arg(it.key(), have.toVariant().toString(), it.value().toVariant().toString());
+    }
     if (!other.isEmpty())
         r.problem = QStringLiteral("%1 was made with other options: %2").arg(path, other.join(QStringLiteral("; ")));
     return r;

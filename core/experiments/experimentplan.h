@@ -64,13 +64,15 @@ struct SlurmScripts {
 };
 
 // A run's record (DIR/runs/<name>.json) as collect reads it: the object, or why it does not
-// count (no file, not JSON, made with other options than `key`), for collect's message.
+// count (no file, not JSON, made with other options than `key`), for collect's message. A key
+// field the record lacks counts as its value in `defaults` (records written before the option
+// existed, e.g. dropout_masks "torch").
 struct RunRecord {
     QJsonObject json;
     QString problem; // empty when the record counts
     bool absent = false; // no file at all: the caller adds what it knows of the run's bundle
 };
-RunRecord readRunRecord(const QString &path, const QJsonObject &key);
+RunRecord readRunRecord(const QString &path, const QJsonObject &key, const QJsonObject &defaults = {});
 
 // Single-quoted for bash.
 QString shellQuote(const QString &s);

@@ -31,8 +31,14 @@ Expected<void> ensureTrained(const TrainingSet &train, const TrainingSet *valida
     const bool sameInit = existing && (existing->init.isEmpty() || options.initBundle.isEmpty()
                                            ? existing->init.isEmpty() == options.initBundle.isEmpty()
                                            : QFileInfo(existing->init).absoluteFilePath() == QFileInfo(options.initBundle).absoluteFilePath());
+    // How the masks are drawn changes the run (not the network): what trainModel will use.
+    QString masks = options.dropoutMasks.value_or(wanted.dropoutMasks);
+    if (!options.dropoutMasks && !options.initBundle.isEmpty())
+        if (auto source = ModelBundle::read(options.initBundle))
+            masks = source->config.dropoutMasks;
     const bool same = existing && sameInit && existing->recipe.epochs == options.recipe.epochs && existing->recipe.seed == options.recipe.seed &&
                       existing->config.causal == wanted.causal && existing->config.arch == wanted.arch &&
+                      existing->config.dropoutMasks == masks &&
                       (!options.initBundle.isEmpty() || sameArchitecture(existing->config, wanted));
     if (same && existing->state == QLatin1String("complete")) {
         log(QStringLiteral("%1: reusing the finished %2").arg(what, bundle));
@@ -82,9 +88,9 @@ QString weightsProblem(const QString &folder, const std::optional<QString> &sha)
     return QString();
 }
 
-RunRecord finishedRunRecord(const QString &path, const QJsonObject &key, const QString &bundle)
+RunRecord finishedRunRecord(const QString &path, const QJsonObject &key, const QString &bundle, const QJsonObject &defaults)
 {
-    RunRecord record = readRunRecord(path, key);
+    RunRecord record = readRunRecord(path, key, defaults);
     if (!record.problem.isEmpty()) {
         if (record.absent)
             record.problem += QStringLiteral("; ") + bundleState(bundle);

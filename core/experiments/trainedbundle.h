@@ -19,7 +19,9 @@ namespace xtas {
 
 // `options.outDir` is the bundle. `log` receives "reusing ..." / "training ..." and every epoch.
 // A run from scratch is the same run only with the same architecture (stages, layers, maps,
-// dropout, channel masking, feature dimension) too; a fine-tuning run takes its source's.
+// dropout, channel masking, feature dimension) too; a fine-tuning run takes its source's. Either
+// way it must have drawn its dropout masks the same way (options.dropoutMasks, else the config's,
+// or the source bundle's when fine-tuning).
 Expected<void> ensureTrained(const TrainingSet &train, const TrainingSet *validation, const Vocabulary &vocabulary, TrainOptions options,
                              const QString &what, const std::function<void(const QString &)> &log, const std::atomic<bool> *cancel);
 
@@ -34,9 +36,9 @@ QString bundleState(const QString &folder);
 // its bundleState().
 QString weightsProblem(const QString &folder, const std::optional<QString> &sha = std::nullopt);
 
-// readRunRecord(path, key), and the finished weights in `bundle` must be the ones the record names
+// readRunRecord(path, key, defaults), and the finished weights in `bundle` must be the ones the record names
 // (model_sha256). `problem`, for "<run> (run <i>: <problem>)": no file (with the bundle's state),
 // not JSON, other options, or "<path> does not describe the weights in <bundle> now; <state>".
-RunRecord finishedRunRecord(const QString &path, const QJsonObject &key, const QString &bundle);
+RunRecord finishedRunRecord(const QString &path, const QJsonObject &key, const QString &bundle, const QJsonObject &defaults = {});
 
 } // namespace xtas

@@ -99,8 +99,12 @@ QJsonObject runKey(const TransferOptions &options, const RunSpec &run)
             {QStringLiteral("batch"), options.batchSize},
             {QStringLiteral("arch"), options.config.arch},
             {QStringLiteral("vlm_endpoint"), options.vlmEndpoint},
-            {QStringLiteral("vlm_model"), options.vlmModel}};
+            {QStringLiteral("vlm_model"), options.vlmModel},
+            {QStringLiteral("dropout_masks"), options.config.dropoutMasks}};
 }
+
+// What a record written before a key field existed counts as.
+const QJsonObject kKeyDefaults{{QStringLiteral("dropout_masks"), QStringLiteral("torch")}};
 
 } // namespace
 
@@ -158,12 +162,15 @@ Expected<void> runTransferRun(const TransferOptions &options, int index, const s
                           .arg(ds->root, m.domain, options.config.arch).arg(options.epochs).arg(seed);
     if (options.batchSize > 1)
         command += QStringLiteral(" --batch %1").arg(options.batchSize);
+    if (options.config.dropoutMasks != ModelConfig().dropoutMasks)
+        command += QStringLiteral(" --dropout-masks %1").arg(options.config.dropoutMasks);
     if (m.fromHand)
         command += QStringLiteral(" --init %1").arg(handBundle);
     command += QStringLiteral(" --out %1").arg(bundle);
     TrainOptions t;
     t.config = options.config;
     t.config.featureDim = train->featureDim();
+    t.dropoutMasks = options.config.dropoutMasks; // fine-tuning too, whatever its source used
     t.recipe.epochs = options.epochs;
     t.recipe.warmupEpochs = std::min(t.recipe.warmupEpochs, options.epochs);
     t.recipe.seed = seed;
@@ -235,7 +242,7 @@ Expected<TransferReport> collectTransferExperiment(const TransferOptions &option
     for (std::size_t i = 0; i < runs.size(); ++i) {
         const RunSpec &run = runs[i];
         const QString path = runFile(out, run.name);
-        const RunRecord record = finishedRunRecord(path, runKey(options, run), out.filePath(QStringLiteral("bundles/%1").arg(run.name)));
+        const RunRecord record = finishedRunRecord(path, runKey(options, run), out.filePath(QStringLiteral("bundles/%1").arg(run.name)), kKeyDefaults);
         if (!record.problem.isEmpty()) {
             missing << QStringLiteral("%1 (run %2: %3)").arg(run.name).arg(i).arg(record.problem);
             continue;
@@ -282,9 +289,11 @@ Expected<TransferReport> collectTransferExperiment(const TransferOptions &option
         seedList.append(QString::number(s));
     const bool synthetic = ds->metadata.value(QStringLiteral("synthetic")).toBool();
     QString md = QStringLiteral("# Human-to-robot transfer (robot test split)\n\n");
-    md += QStringLiteral("Dataset: `%1`%2. Seeds %3, %4 epochs, %5, mean +- sample std over seeds.\n\n")
+    const bool fastMasks = options.config.dropoutMasks != ModelConfig().dropoutMasks;
+    md += QStringLiteral("Dataset: `%1`%2. Seeds %3, %4 epochs, %5%6, mean +- sample std over seeds.\n\n")
               .arg(ds->root, synthetic ? QStringLiteral(" (**synthetic data**, `xtas synth`)") : QString(), seedList.join(QStringLiteral(", ")))
-              .arg(options.epochs).arg(options.config.arch);
+              .arg(options.epochs).arg(options.config.arch,
+                                       fastMasks ? QStringLiteral(" with `--dropout-masks %1`").arg(options.config.dropoutMasks) : QString());
     if (vlm)
         md += QStringLiteral("The + VLM row: %1; edit-safe acceptance (an audit rule that uses the ground truth).\n\n").arg(vlmDescription);
     md += QStringLiteral("| Method | Edit | F1@10 | F1@25 | F1@50 | Acc |\n|---|---|---|---|---|---|\n");

@@ -25,6 +25,8 @@ struct TransferOptions {
     std::vector<std::uint64_t> seeds{42, 123, 456};
     int epochs = 100;
     int batchSize = 1;
+    // Its arch and dropoutMasks (also used when fine-tuning) are part of every run's options: a
+    // run recorded with other masks is trained again, and collect refuses it.
     ModelConfig config = ModelConfig::defaults(QStringLiteral("mstcnpp"));
     QString outDir;
     QString commandLine; // how the experiment was started, recorded in the reports
