@@ -87,6 +87,22 @@ double centroidAccuracy(const std::vector<std::pair<FloatMatrix, FrameLabels>> &
     return double(correct) / double(total);
 }
 
+using Streams = std::vector<std::pair<FloatMatrix, FrameLabels>>;
+
+// `n` demonstrations from the grammar with their features: hand videos, or robot left views.
+Streams sampleStreams(const FeatureGenerator &gen, const TaskGrammar &grammar, const SynthConfig &c, int n, bool robot, int base)
+{
+    Streams out;
+    for (int i = 0; i < n; ++i) {
+        Rng rng(deriveSeed(7, std::uint64_t(base + i)));
+        const FrameLabels y = grammar.sample(rng, robot ? c.robotSlowdown : 1.0).labels;
+        out.emplace_back(gen.generate(y, 0, int(y.size()), robot ? SynthDomain::Robot : SynthDomain::Hand,
+                                      robot ? SynthView::Left : SynthView::Single, deriveSeed(8, std::uint64_t(base + i))),
+                         y);
+    }
+    return out;
+}
+
 } // namespace
 
 class TestSynth : public QObject {
@@ -273,17 +289,7 @@ private Q_SLOTS:
         const Vocabulary v = Vocabulary::toyCarAssembly();
         const FeatureGenerator gen(v, c);
         const TaskGrammar grammar(v, c);
-        const auto make = [&](int n, bool robot, int base) {
-            std::vector<std::pair<FloatMatrix, FrameLabels>> out;
-            for (int i = 0; i < n; ++i) {
-                Rng rng(deriveSeed(7, std::uint64_t(base + i)));
-                const FrameLabels y = grammar.sample(rng, robot ? c.robotSlowdown : 1.0).labels;
-                out.emplace_back(gen.generate(y, 0, int(y.size()), robot ? SynthDomain::Robot : SynthDomain::Hand,
-                                              robot ? SynthView::Left : SynthView::Single, deriveSeed(8, std::uint64_t(base + i))),
-                                 y);
-            }
-            return out;
-        };
+        const auto make = [&](int n, bool robot, int base) { return sampleStreams(gen, grammar, c, n, robot, base); };
         const auto handTrain = make(c.handTrain, false, 0), handVal = make(c.handVal, false, 100);
         const auto robotTrain = make(c.robotTrain, true, 200), robotTest = make(c.robotTest, true, 300);
         const double handAcc = centroidAccuracy(handTrain, handVal, 22);
@@ -294,6 +300,36 @@ private Q_SLOTS:
         QVERIFY(robotAcc > zeroShot + 0.1);
         QVERIFY(handAcc > robotAcc);
         QVERIFY(handAcc < 0.97); // not trivially separable frame by frame
+    }
+
+    void sharedSignalIsWhatTransfers()
+    {
+        // The share of the signal both embodiments see alike is what hand centroids can still
+        // classify on robot frames; the hand's own features do not depend on it.
+        SynthConfig c = smallConfig();
+        c.lengthScale = 1.0;
+        c.domainRotation = 1.0;
+        c.domainOffset = 0.0; // an offset alone would hide the effect from centroids
+        const Vocabulary v = Vocabulary::toyCarAssembly();
+        const TaskGrammar grammar(v, c);
+        std::vector<double> zeroShot;
+        QByteArray firstHand;
+        for (const double shared : {0.0, 0.5, 1.0}) {
+            c.sharedSignal = shared;
+            const FeatureGenerator gen(v, c);
+            const Streams hand = sampleStreams(gen, grammar, c, 6, false, 0);
+            const Streams robot = sampleStreams(gen, grammar, c, 3, true, 300);
+            const QByteArray handBytes(reinterpret_cast<const char *>(hand.front().first.data()),
+                                       qsizetype(std::size_t(hand.front().first.rows()) * std::size_t(hand.front().first.cols()) * sizeof(float)));
+            if (firstHand.isEmpty())
+                firstHand = handBytes;
+            QCOMPARE(handBytes, firstHand);
+            zeroShot.push_back(centroidAccuracy(hand, robot, 22));
+        }
+        qInfo("hand->robot nearest-centroid accuracy at shared signal 0 / 0.5 / 1: %.3f / %.3f / %.3f", zeroShot[0], zeroShot[1],
+              zeroShot[2]);
+        QVERIFY(zeroShot[1] > zeroShot[0] + 0.05);
+        QVERIFY(zeroShot[2] > zeroShot[1] + 0.05);
     }
 };
 

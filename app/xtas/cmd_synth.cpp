@@ -38,6 +38,7 @@ const DoubleKnob kDoubleKnobs[] = {
     {"robot-slowdown", &SynthConfig::robotSlowdown, 0.1, 20, "robot durations relative to the hand (1.4)"},
     {"mistake-rate", &SynthConfig::mistakeRate, 0, 1, "probability of a mistake in a demonstration (0.25)"},
     {"domain-rotation", &SynthConfig::domainRotation, 0, 1, "hand-to-robot feature rotation, 0 none, 1 random (0.9)"},
+    {"shared-signal", &SynthConfig::sharedSignal, 0, 1, "share of the signal both embodiments see alike (0)"},
     {"domain-offset", &SynthConfig::domainOffset, 0, 100, "robot feature offset per dimension (0.35)"},
     {"hand-noise", &SynthConfig::handNoise, 0, 100, "hand feature noise std (1.0)"},
     {"robot-noise", &SynthConfig::robotNoise, 0, 100, "robot feature noise std (1.5)"},

@@ -107,6 +107,10 @@ FeatureGenerator::FeatureGenerator(const Vocabulary &vocabulary, const SynthConf
     m.rightRotation = partialRotation(rng, m.dims, config.viewRotation);
     m.handMap = m.embedding;
     m.robotSingleMap = m.robotRotation * m.embedding;
+    // What both embodiments see alike (the parts, the car, the tray) reaches the robot's features
+    // unrotated: the only part of the visual signal hand pretraining can transfer.
+    const int shared = std::clamp(int(std::lround(config.sharedSignal * k)), 0, k);
+    m.robotSingleMap.leftCols(shared) = m.embedding.leftCols(shared);
     m.robotLeftMap = m.leftRotation * m.robotSingleMap;
     m.robotRightMap = m.rightRotation * m.robotSingleMap;
 }

@@ -26,6 +26,7 @@ QJsonObject SynthConfig::toJson() const
             {QStringLiteral("motion_weight"), motionWeight},
             {QStringLiteral("transition_frames"), transitionFrames},
             {QStringLiteral("domain_rotation"), domainRotation},
+            {QStringLiteral("shared_signal"), sharedSignal},
             {QStringLiteral("domain_offset"), domainOffset},
             {QStringLiteral("hand_noise"), handNoise},
             {QStringLiteral("robot_noise"), robotNoise},

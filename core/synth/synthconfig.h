@@ -39,6 +39,8 @@ struct SynthConfig {
     double motionWeight = 0.6;     // drift along a per-class direction as the action progresses
     double transitionFrames = 5;   // soft blend between neighbouring actions
     double domainRotation = 0.9;   // 0: robot features = hand features; 1: a random rotation
+    double sharedSignal = 0.0;     // share of the signal dimensions both embodiments see alike (the parts,
+                                   // the car); the rest (the hand or gripper) goes through domainRotation
     double domainOffset = 0.35;    // norm of the robot's constant feature offset
     double handNoise = 1.0;        // noise std per dimension; prototypes have unit std per signal dimension
     double robotNoise = 1.5;
