@@ -297,8 +297,9 @@ private Q_SLOTS:
         const double robotAcc = centroidAccuracy(robotTrain, robotTest, 22);
         qInfo("nearest-centroid frame accuracy: hand->hand %.3f, hand->robot %.3f, robot->robot %.3f", handAcc, zeroShot, robotAcc);
         QVERIFY(handAcc > 2.0 * zeroShot);
-        QVERIFY(robotAcc > zeroShot + 0.1);
-        QVERIFY(handAcc > robotAcc);
+        QVERIFY(zeroShot < 0.1);              // near chance (1/22) on single robot frames
+        QVERIFY(robotAcc > 1.5 * zeroShot);   // robot data help ...
+        QVERIFY(handAcc > 3.0 * robotAcc);    // ... but are far noisier than the hand's
         QVERIFY(handAcc < 0.97); // not trivially separable frame by frame
     }
 
@@ -310,6 +311,7 @@ private Q_SLOTS:
         c.lengthScale = 1.0;
         c.domainRotation = 1.0;
         c.domainOffset = 0.0; // an offset alone would hide the effect from centroids
+        c.robotNoise = 1.5;   // at the default 3.0 single frames are too noisy to show it
         const Vocabulary v = Vocabulary::toyCarAssembly();
         const TaskGrammar grammar(v, c);
         std::vector<double> zeroShot;
