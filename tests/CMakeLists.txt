@@ -14,7 +14,9 @@ function(xtas_add_test name)
     XTAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     XTAS_BIN="$<TARGET_FILE:xtas>")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600)
+  # Hang guards only, never a speed check: QtTest's per-function watchdog (5 minutes by default)
+  # killed a training test on a busy 2-core machine, so both limits sit far above any real run.
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen;QTEST_FUNCTION_TIMEOUT=1500000" TIMEOUT 1800)
 endfunction()
 
 # The headless core tests: they link xtas_core only (no torch, no xtas binary), so the sanitizer
