@@ -2,8 +2,9 @@
 // FeatureGenerator: per-frame features (D x T) for a synthetic stream. Class prototypes live in a
 // low-dimensional signal subspace and share components between actions with the same verb or the
 // same object (so related actions are confusable); a per-class drift follows the progress through
-// an action; neighbouring actions blend over a few frames. The robot domain sees the subspace
-// through a different rotation and offset with more noise; each wrist view has its own rotation
+// an action; neighbouring actions blend over a few frames. The robot domain sees the shared part
+// of the subspace (SynthConfig::sharedSignal) as the hand does and the embodiment's part through a
+// rotation, plus an offset and more noise (docs/synthetic-data.md); each wrist view has its own rotation
 // and dims the actions it sees poorly. Noise is temporally correlated (AR(1)) plus white.
 
 #include "data/npy.h"
