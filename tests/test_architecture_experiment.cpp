@@ -329,6 +329,52 @@ private Q_SLOTS:
         QCOMPARE(runXtas(a << QStringLiteral("--collect") << dir << QStringLiteral("--run-index") << QStringLiteral("0")).code, 2);
     }
 
+    void rowSeedsTakeTheFirstSeeds()
+    {
+        // The plan: tcn on the first of the seeds only, the other rows on all of them.
+        xtas::ArchitectureOptions o;
+        o.dataset = m_data;
+        o.seeds = {1, 2};
+        o.rows = {QStringLiteral("tcn"), QStringLiteral("mstcnpp10")};
+        o.rowSeeds = {{QStringLiteral("tcn"), 1}};
+        QCOMPARE(xtas::checkRowSeeds(o), QString());
+        QCOMPARE(names(xtas::architecturePlan(o)), QStringLiteral("tcn_s1 mstcnpp10_s1 mstcnpp10_s2"));
+        o.rowSeeds = {{QStringLiteral("tcn"), 3}, {QStringLiteral("lstm"), 1}};
+        const QString bad = xtas::checkRowSeeds(o);
+        QVERIFY2(bad.contains(QLatin1String("tcn=3: a row takes 1 to 2 of the seeds")) && bad.contains(QLatin1String("unknown row \"lstm\"")),
+                 qPrintable(bad));
+
+        // The command: the usage errors, then a table whose one-seed row has no spread.
+        const QString dir = path(QStringLiteral("row-seeds"));
+        QStringList a = args();
+        a[11] = QStringLiteral("tcn");
+        for (const auto &[value, message] : {std::pair{QStringLiteral("tcn=3"), QStringLiteral("--row-seeds: tcn=3: a row takes 1 to 2 of the seeds")},
+                                             {QStringLiteral("tcn"), QStringLiteral("--row-seeds: \"tcn\" is not ROW=N")},
+                                             {QStringLiteral("tcn=1,tcn=1"), QStringLiteral("--row-seeds: tcn given twice")}}) {
+            const Run r = runXtas(QStringList(a) << QStringLiteral("--row-seeds") << value << QStringLiteral("--out") << dir);
+            QVERIFY2(r.code == 2 && r.err.contains(message), qPrintable(value + QLatin1String(": ") + r.err));
+        }
+        QVERIFY(!QFileInfo::exists(dir));
+        const Run r = runXtas(QStringList(a) << QStringLiteral("--row-seeds") << QStringLiteral("tcn=1") << QStringLiteral("--out") << dir);
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QVERIFY2(r.err.contains(QLatin1String("1 runs of 1 rows")), qPrintable(r.err));
+        QVERIFY(QFileInfo::exists(QDir(dir).filePath(QStringLiteral("runs/tcn_s1.json"))));
+        QVERIFY(!QFileInfo::exists(QDir(dir).filePath(QStringLiteral("runs/tcn_s2.json"))));
+        const QJsonObject row = readJson(QDir(dir).filePath(QStringLiteral("table.json"))).value(QStringLiteral("rows")).toArray().at(0).toObject();
+        QCOMPARE(row.value(QStringLiteral("seeds")).toArray().size(), 1);
+        QVERIFY(row.value(QStringLiteral("std")).toObject().value(QStringLiteral("edit")).isNull());
+        const QJsonObject record = readJson(QDir(dir).filePath(QStringLiteral("runs/tcn_s1.json")));
+        const double edit = record.value(QStringLiteral("scores")).toObject().value(QStringLiteral("edit")).toDouble();
+        QCOMPARE(row.value(QStringLiteral("mean")).toObject().value(QStringLiteral("edit")).toDouble(), edit);
+        const QString md = QString::fromUtf8(xtas::test::readFile(QDir(dir).filePath(QStringLiteral("table.md"))));
+        const qsizetype at = md.indexOf(QLatin1String("| TCN (single stage)"));
+        const QString line = md.mid(at, md.indexOf(QLatin1Char('\n'), at) - at);
+        QVERIFY2(at >= 0 && line.contains(QStringLiteral("| %1 |").arg(edit, 0, 'f', 2)) && line.endsWith(QLatin1String("| 1 |")) &&
+                     !line.contains(QLatin1String("+-")),
+                 qPrintable(md));
+        QVERIFY2(md.contains(QLatin1String("--row-seeds tcn=1")), qPrintable(md));
+    }
+
     void interrupted()
     {
         // SIGTERM (as Ctrl-C) during training: exit 130, the bundle interrupted and resumable, no

@@ -369,6 +369,10 @@ int runArchitectures(const QStringList &args)
     parser.addOption({QStringLiteral("epochs"), QStringLiteral("Epochs of every run (100)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("archs"), QStringLiteral("Comma-separated rows (all: %1); the table keeps its order.").arg(architectureRowIds().join(QLatin1Char(','))),
                       QStringLiteral("LIST")});
+    parser.addOption({QStringLiteral("row-seeds"),
+                      QStringLiteral("Rows trained on only the first N of the seeds, as ROW=N,ROW=N (the paper's count of runs:\n"
+                                     "bilstm=1,asformer=1,tcn=2); the other rows take every seed."),
+                      QStringLiteral("LIST")});
     parser.addOption(dropoutMasksOption(QStringLiteral("the rows with TCN layers (tcn, mstcnpp*)")));
     parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("out"), QStringLiteral("Output folder."), QStringLiteral("DIR")});
@@ -391,6 +395,17 @@ int runArchitectures(const QStringList &args)
     }
     if (const QString bad = checkArchitectureSelection(o.rows); !bad.isEmpty())
         return usageError(parser, cmd, QStringLiteral("--archs: %1").arg(bad));
+    for (const QString &item : parser.value(QStringLiteral("row-seeds")).split(QLatin1Char(','), Qt::SkipEmptyParts)) {
+        const QStringList parts = item.trimmed().split(QLatin1Char('='));
+        bool ok = false;
+        const int n = parts.size() == 2 ? parts[1].toInt(&ok) : 0;
+        if (!ok)
+            return usageError(parser, cmd, QStringLiteral("--row-seeds: \"%1\" is not ROW=N").arg(item.trimmed()));
+        if (!o.rowSeeds.emplace(parts[0], n).second)
+            return usageError(parser, cmd, QStringLiteral("--row-seeds: %1 given twice").arg(parts[0]));
+    }
+    if (const QString bad = checkRowSeeds(o); !bad.isEmpty())
+        return usageError(parser, cmd, QStringLiteral("--row-seeds: %1").arg(bad));
     // In table order: the plan's order, whatever order --archs gave.
     QStringList rows;
     for (const ArchitectureRow &row : selectedArchitectureRows(o))
@@ -413,15 +428,26 @@ int runArchitectures(const QStringList &args)
     QStringList seedList;
     for (std::uint64_t s : o.seeds)
         seedList << QString::number(s);
+    // Only the counts that take fewer than all seeds, in table order: one spelling per plan.
+    QStringList rowSeeds;
+    std::size_t runs = 0;
+    for (const QString &row : o.rows) {
+        const std::size_t n = architectureRowSeeds(o, row).size();
+        runs += n;
+        if (n < o.seeds.size())
+            rowSeeds << QStringLiteral("%1=%2").arg(row).arg(n);
+    }
     const QStringList arguments = canonicalArguments(QStringLiteral("architectures"),
         {{QStringLiteral("data"), o.dataset}, {QStringLiteral("seeds"), seedList.join(QLatin1Char(','))},
          {QStringLiteral("epochs"), QString::number(o.epochs)}, {QStringLiteral("archs"), o.rows.join(QLatin1Char(','))},
+         {QStringLiteral("row-seeds"), rowSeeds.join(QLatin1Char(','))},
          {QStringLiteral("dropout-masks"), masksArgument(o.dropoutMasks)},
          {QStringLiteral("threads"), threads > 0 ? QString::number(threads) : QString()}, {QStringLiteral("device"), computeDevice()}},
         o.outDir);
     o.commandLine = QStringLiteral("xtas ") + arguments.join(QLatin1Char(' '));
     return runPlanned<ArchitectureReport>(
-        parser, cmd, architecturePlan(o), mode, arguments, threads, o.epochs, QStringLiteral("%1 rows x %2 seeds").arg(o.rows.size()).arg(o.seeds.size()),
+        parser, cmd, architecturePlan(o), mode, arguments, threads, o.epochs, rowSeeds.isEmpty() ? QStringLiteral("%1 rows x %2 seeds").arg(o.rows.size()).arg(o.seeds.size())
+                                                                            : QStringLiteral("%1 runs of %2 rows").arg(runs).arg(o.rows.size()),
         [&](int i, const RunLog &log, const std::atomic<bool> *cancel) { return runArchitectureRun(o, i, log, cancel); },
         [&](const RunLog &log, const std::atomic<bool> *cancel) { return runArchitectureExperiment(o, log, cancel); },
         [&] { return collectArchitectureExperiment(o); });

@@ -40,7 +40,7 @@ std::vector<RunSpec> architectureRuns(const ArchitectureOptions &options)
 {
     std::vector<RunSpec> runs;
     for (const ArchitectureRow &row : selectedArchitectureRows(options))
-        for (const std::uint64_t seed : options.seeds)
+        for (const std::uint64_t seed : architectureRowSeeds(options, row.id))
             runs.push_back({row, seed, QStringLiteral("%1_s%2").arg(row.id).arg(seed)});
     return runs;
 }
@@ -156,6 +156,27 @@ QString unavailableArchitectures(const QStringList &ids, const QStringList &avai
              missing.size() > 1 ? QStringLiteral("them") : QStringLiteral("it"));
 }
 
+QString checkRowSeeds(const ArchitectureOptions &options)
+{
+    const QStringList known = architectureRowIds();
+    QStringList problems;
+    for (const auto &[id, n] : options.rowSeeds) {
+        if (!known.contains(id))
+            problems << QStringLiteral("unknown row \"%1\" (the rows: %2)").arg(id, known.join(QLatin1Char(',')));
+        else if (n < 1 || std::size_t(n) > options.seeds.size())
+            problems << QStringLiteral("%1=%2: a row takes 1 to %3 of the seeds").arg(id).arg(n).arg(options.seeds.size());
+    }
+    return problems.join(QStringLiteral("; "));
+}
+
+std::vector<std::uint64_t> architectureRowSeeds(const ArchitectureOptions &options, const QString &rowId)
+{
+    const auto it = options.rowSeeds.find(rowId);
+    if (it == options.rowSeeds.end() || it->second < 1 || std::size_t(it->second) >= options.seeds.size())
+        return options.seeds;
+    return {options.seeds.begin(), options.seeds.begin() + it->second};
+}
+
 std::vector<ArchitectureRow> selectedArchitectureRows(const ArchitectureOptions &options)
 {
     std::vector<ArchitectureRow> rows;
@@ -184,6 +205,8 @@ Expected<void> runArchitectureRun(const ArchitectureOptions &options, int index,
         return makeError(QStringLiteral("--archs: %1").arg(bad));
     if (const QString bad = unavailableArchitectures(options.rows); !bad.isEmpty())
         return makeError(bad);
+    if (const QString bad = checkRowSeeds(options); !bad.isEmpty())
+        return makeError(QStringLiteral("--row-seeds: %1").arg(bad));
     const std::vector<RunSpec> runs = architectureRuns(options);
     if (index < 0 || std::size_t(index) >= runs.size())
         return makeError(QStringLiteral("--run-index %1: the architecture experiment has runs 0 to %2").arg(index).arg(int(runs.size()) - 1));
@@ -264,6 +287,8 @@ Expected<ArchitectureReport> collectArchitectureExperiment(const ArchitectureOpt
 {
     if (const QString bad = checkArchitectureSelection(options.rows); !bad.isEmpty())
         return makeError(QStringLiteral("--archs: %1").arg(bad));
+    if (const QString bad = checkRowSeeds(options); !bad.isEmpty())
+        return makeError(QStringLiteral("--row-seeds: %1").arg(bad));
     auto ds = Dataset::open(options.dataset);
     if (!ds)
         return Error{ds.error()};
@@ -290,7 +315,8 @@ Expected<ArchitectureReport> collectArchitectureExperiment(const ArchitectureOpt
     for (const ArchitectureRow &row : selectedArchitectureRows(options)) {
         ArchitectureResult r;
         r.row = row;
-        for (const std::uint64_t seed : options.seeds) {
+        r.seeds = architectureRowSeeds(options, row.id);
+        for (const std::uint64_t seed : r.seeds) {
             const QJsonObject &o = records.at(QStringLiteral("%1_s%2").arg(row.id).arg(seed));
             r.parameters = qint64(o.value(QStringLiteral("parameters")).toDouble());
             r.perSeed.push_back(SegmentationScores::fromJson(o.value(QStringLiteral("scores")).toObject()));
@@ -314,11 +340,12 @@ Expected<ArchitectureReport> collectArchitectureExperiment(const ArchitectureOpt
     const QLocale english(QLocale::English);
     QString md = QStringLiteral("# Architecture selection (hand validation split)\n\n");
     md += QStringLiteral("Dataset: `%1`%2. Every architecture trained on %3 (%4 scored after every epoch) and scored on %4; seeds %5, %6 "
-                         "epochs, mean +- sample std over seeds. Parameters: trainable, for the data's %7-d features and %8 classes.\n\n")
+                         "epochs, mean +- sample std over a row's seeds (Seeds: how many of them, the first ones; a row of one seed "
+                         "has no std). Parameters: trainable, for the data's %7-d features and %8 classes.\n\n")
               .arg(ds->root, synthetic ? QStringLiteral(" (**synthetic data**, `xtas synth`)") : QString(), kTrainSplit, kValSplit,
                    seedList.join(QStringLiteral(", ")))
               .arg(options.epochs).arg(dataConfig.value(QStringLiteral("feature_dim")).toInt()).arg(dataConfig.value(QStringLiteral("classes")).toInt());
-    md += QStringLiteral("| Architecture | Parameters | Edit | F1@10 | F1@25 | F1@50 | Acc |\n|---|---|---|---|---|---|---|\n");
+    md += QStringLiteral("| Architecture | Parameters | Edit | F1@10 | F1@25 | F1@50 | Acc | Seeds |\n|---|---|---|---|---|---|---|---|\n");
     QJsonArray rowsJson;
     QStringList commands;
     for (const ArchitectureResult &r : report.rows) {
@@ -329,15 +356,16 @@ Expected<ArchitectureReport> collectArchitectureExperiment(const ArchitectureOpt
             for (const SegmentationScores &s : r.perSeed)
                 values.push_back(columns(s)[c]);
             const MeanStd ms = meanStd(values);
-            md += QStringLiteral(" %1 +- %2 |").arg(ms.mean, 0, 'f', 2).arg(ms.std, 0, 'f', 2);
+            const bool spread = values.size() > 1;
+            md += spread ? QStringLiteral(" %1 +- %2 |").arg(ms.mean, 0, 'f', 2).arg(ms.std, 0, 'f', 2) : QStringLiteral(" %1 |").arg(ms.mean, 0, 'f', 2);
             meanJson.insert(kColumns[int(c)], ms.mean);
-            stdJson.insert(kColumns[int(c)], ms.std);
+            stdJson.insert(kColumns[int(c)], spread ? QJsonValue(ms.std) : QJsonValue(QJsonValue::Null));
         }
-        md += QLatin1Char('\n');
+        md += QStringLiteral(" %1 |\n").arg(r.perSeed.size());
         QJsonArray seeds;
         for (std::size_t i = 0; i < r.perSeed.size(); ++i) {
             QJsonObject o = r.perSeed[i].toJson();
-            o.insert(QStringLiteral("seed"), double(options.seeds[i]));
+            o.insert(QStringLiteral("seed"), double(r.seeds[i]));
             o.insert(QStringLiteral("bundle"), r.bundles[i]);
             o.insert(QStringLiteral("commands"), QJsonArray::fromStringList(r.commands[i]));
             seeds.append(o);

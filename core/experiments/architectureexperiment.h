@@ -22,6 +22,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <vector>
 
 namespace xtas {
@@ -49,6 +50,9 @@ struct ArchitectureOptions {
     std::vector<std::uint64_t> seeds{42, 123, 456};
     int epochs = 100;
     QStringList rows = architectureRowIds(); // the selection; the plan takes them in table order
+    // Rows trained on only the first N of `seeds` (--row-seeds bilstm=1,asformer=1,tcn=2 is the
+    // paper's own count of runs); a row not named here takes all of them.
+    std::map<QString, int> rowSeeds;
     // ModelConfig::dropoutMasks of the rows with TCN layers (tcn, mstcnpp*; bilstm and asformer
     // have none), part of their runs' options.
     QString dropoutMasks = QStringLiteral("torch");
@@ -59,7 +63,8 @@ struct ArchitectureOptions {
 struct ArchitectureResult {
     ArchitectureRow row;
     qint64 parameters = 0;                   // ModelConfig::parameterCount() for the data's features and classes
-    std::vector<SegmentationScores> perSeed; // in the order of options.seeds
+    std::vector<std::uint64_t> seeds;        // architectureRowSeeds() of the row
+    std::vector<SegmentationScores> perSeed; // in the order of `seeds`
     std::vector<QStringList> commands;       // per seed: the xtas train and xtas eval command
     std::vector<QString> bundles;
 };
@@ -70,10 +75,17 @@ struct ArchitectureReport {
     QByteArray json;
 };
 
+// What is wrong with options.rowSeeds (a row that is not among the rows, a count below 1 or above
+// the number of seeds), each named; empty when it is fine.
+QString checkRowSeeds(const ArchitectureOptions &options);
+
+// The seeds a row is trained on: the first options.rowSeeds[id] of options.seeds, or all of them.
+std::vector<std::uint64_t> architectureRowSeeds(const ArchitectureOptions &options, const QString &rowId);
+
 // The selected rows in table order, with options.dropoutMasks in the configs of the rows with TCN layers.
 std::vector<ArchitectureRow> selectedArchitectureRows(const ArchitectureOptions &options);
 
-// One run per selected row and seed, all in wave 1.
+// One run per selected row and each of its seeds, all in wave 1.
 ExperimentPlan architecturePlan(const ArchitectureOptions &options);
 
 // Run `index`: trains its bundle on hand_train with hand_val as validation, scores it on hand_val
