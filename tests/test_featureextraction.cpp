@@ -196,6 +196,7 @@ private Q_SLOTS:
     void badInputs();
     void cancel();
     void fillsDataset();
+    void keepsWhatAnotherExtractionRecorded();
     void datasetVideoShorterThanLabels();
     void cliErrors();
     void cliExtractsAndInterrupts();
@@ -785,6 +786,46 @@ void TestFeatureExtraction::fillsDataset()
     o.split = QStringLiteral("nope");
     r = extractDatasetFeatures(*reopened, *fx, o);
     QVERIFY2(!r.ok() && r.error().contains(QLatin1String("nope")), qPrintable(r.error()));
+}
+
+void TestFeatureExtraction::keepsWhatAnotherExtractionRecorded()
+{
+    // A second xtas extract (another split, not a shard) records h1's features in dataset.json
+    // while this one is busy with d1_left: both entries must be there afterwards.
+    REQUIRE_ENCODER();
+    const QString root = makeDataset(path(QStringLiteral("ds-concurrent")), m_video, 30);
+    QVERIFY(!root.isEmpty());
+    auto ds = Dataset::open(root);
+    QVERIFY2(ds.ok(), qPrintable(ds.error()));
+    auto fx = FeatureExtractor::open(m_stats, small(1, 8));
+    QVERIFY(fx.ok());
+    bool otherWrote = false;
+    QString otherError;
+    const auto other = [&](const DatasetExtractProgress &) {
+        if (otherWrote)
+            return;
+        otherWrote = true;
+        auto onDisk = Dataset::open(root);
+        if (!onDisk) {
+            otherError = onDisk.error();
+            return;
+        }
+        onDisk->demonstrations[1].streams[0].features = QStringLiteral("features/h1.npy");
+        if (!writeNpy(root + QStringLiteral("/features/h1.npy"), FloatMatrix(192, 30, 1.0f)))
+            otherError = QStringLiteral("cannot write features/h1.npy");
+        else if (auto ok = writeManifest(*onDisk); !ok)
+            otherError = ok.error();
+    };
+    DatasetExtractOptions o;
+    o.split = QStringLiteral("robot_train");
+    auto r = extractDatasetFeatures(*ds, *fx, o, other);
+    QVERIFY2(r.ok(), qPrintable(r.error()));
+    QVERIFY2(otherWrote && otherError.isEmpty(), qPrintable(otherError));
+    QCOMPARE(r->written, QStringList{QStringLiteral("d1_left")});
+    auto reopened = Dataset::open(root);
+    QVERIFY2(reopened.ok(), qPrintable(reopened.error()));
+    QCOMPARE(reopened->stream(reopened->find(QStringLiteral("d1_left"))).features, QStringLiteral("features/d1_left.npy"));
+    QCOMPARE(reopened->stream(reopened->find(QStringLiteral("h1"))).features, QStringLiteral("features/h1.npy"));
 }
 
 void TestFeatureExtraction::datasetVideoShorterThanLabels()

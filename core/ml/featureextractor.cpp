@@ -624,12 +624,10 @@ Expected<DatasetExtractResult> extractDatasetFeatures(Dataset &dataset, const Fe
                          {QStringLiteral("stride"), info.value(QStringLiteral("stride"))},
                          {QStringLiteral("every"), info.value(QStringLiteral("every"))},
                          {QStringLiteral("backbone"), info.value(QStringLiteral("backbone"))}};
-        if (dataset.source == Dataset::Source::Manifest && !sharded) {
-            if (auto ok = writeManifest(dataset); !ok)
-                return Error{ok.error()};
-        } else if (dataset.source == Dataset::Source::Manifest) {
-            // Other shards write the same dataset.json at the same time: under a lock, read what
-            // they wrote and change only this stream.
+        if (dataset.source == Dataset::Source::Manifest) {
+            // Other extractions (shards of an array, or a second xtas extract on another split)
+            // may write the same dataset.json at the same time: under a lock, read what they
+            // wrote and change only this stream.
             QLockFile lock(QDir(dataset.root).filePath(kManifestFileName) + QStringLiteral(".lock"));
             lock.setStaleLockTime(60000);
             if (!lock.tryLock(120000))

@@ -111,8 +111,8 @@ struct DatasetExtractOptions {
     QString split;          // empty: every stream
     bool overwrite = false; // recompute features that exist
     // Shard i of n (xtas extract --shard i/n, one task of an extraction array): the streams sorted by
-    // name, every n-th from the i-th. With n > 1 dataset.json is updated under a lock, re-read, so
-    // shards running at once keep each other's entries.
+    // name, every n-th from the i-th. Whatever the shard, dataset.json is updated under a lock and
+    // re-read, so extractions running at once keep each other's entries.
     int shardIndex = 0;
     int shardCount = 1;
 };
