@@ -67,6 +67,7 @@ add_library(xtas_core STATIC
   intent/intenttracker.h intent/intenttracker.cpp
   intent/anticipation.h intent/anticipation.cpp
   intent/framepacer.h
+  experiments/experimentplan.h experiments/experimentplan.cpp
   experiments/parallelplanrunner.h experiments/parallelplanrunner.cpp
 )
 target_include_directories(xtas_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -113,7 +114,6 @@ add_library(xtas_ml STATIC
   ml/backboneprobe.h ml/backboneprobe.cpp
   ml/device.h ml/device.cpp
   experiments/trainedbundle.h experiments/trainedbundle.cpp
-  experiments/experimentplan.h experiments/experimentplan.cpp
   experiments/transferexperiment.h experiments/transferexperiment.cpp
   experiments/conformalexperiment.h experiments/conformalexperiment.cpp
   experiments/intentionexperiment.h experiments/intentionexperiment.cpp

@@ -63,12 +63,8 @@ bool PlanScheduler::succeeded() const
 Expected<void> runPlanInParallel(const ExperimentPlan &plan, const ParallelPlanOptions &options)
 {
     const int n = int(plan.runs.size());
-    if (n == 0)
-        return makeError(QStringLiteral("the %1 experiment's plan has no runs").arg(plan.experiment));
-    for (int i = 0; i < n; ++i)
-        for (int d : plan.runs[std::size_t(i)].after)
-            if (d < 0 || d >= i)
-                return makeError(QStringLiteral("run %1 (%2) depends on run %3, which does not come before it").arg(i).arg(plan.runs[std::size_t(i)].name).arg(d));
+    if (const QString bad = plan.check(); !bad.isEmpty())
+        return makeError(QStringLiteral("the %1 experiment: %2").arg(plan.experiment, bad));
     if (!options.start)
         return makeError(QStringLiteral("no way to start the runs was given"));
     const auto log = [&](const QString &line) {
