@@ -1,7 +1,7 @@
 // Inference at the sizes a user meets (issue 18, goal 4), each case in its own process so its peak
 // memory is its own:
 //   stream    the model alone over one 100k-frame stream (Segmenter::logits), the bundled sample's
-//             MS-TCN++ (2 stages x 8 layers x 32 maps) and the paper's (4 x 14 x 64);
+//             MS-TCN++ (2 stages x 10 layers x 64 maps) and the paper's (4 x 14 x 64);
 //   overlay   what the workbench computes per stream on top (calibrated probabilities, conformal
 //             sets, set sizes, flags: OverlayPredictor) for the same stream, bundled model;
 //   workbench the workbench's own inference job (Model > Run Inference on Split) on a synthetic
@@ -106,7 +106,7 @@ int streamCase(const QString &which)
     const double before = peakMiB();
     const double s = bestOf3([&] { (void)model->logits(x); });
     std::printf("| model alone, %s (%s parameters) | %.2f s (%.0f frames/s) | %.0f MiB (%.0f MiB above the loaded model and input) |\n",
-                which == QLatin1String("paper") ? "paper MS-TCN++ 4x14x64" : "bundled MS-TCN++ 2x8x32",
+                which == QLatin1String("paper") ? "paper MS-TCN++ 4x14x64" : "bundled MS-TCN++ 2x10x64",
                 qPrintable(QString::number(model->bundle().parameters)), s, kFrames / s, peakMiB(), peakMiB() - before);
     return 0;
 }
