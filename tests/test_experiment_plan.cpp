@@ -277,6 +277,41 @@ private Q_SLOTS:
         QCOMPARE(plan.runs[3].after, std::vector<int>{1});
     }
 
+    void intentionDropoutMasksAreARunOption()
+    {
+        // As for transfer: the masks of every run trained here (fine-tuning too, whatever its source
+        // used), in its record and its command; a run made with other masks is trained again.
+        QStringList torch = intentionArgs();
+        torch[5] = QStringLiteral("1");
+        const QStringList fast = QStringList(torch) << QStringLiteral("--dropout-masks") << QStringLiteral("fast");
+        const QString dir = path(QStringLiteral("intention-masks"));
+        const auto runIndex = [&](const QStringList &args, int i) {
+            return runXtas(QStringList(args) << QStringLiteral("--out") << dir << QStringLiteral("--run-index") << QString::number(i));
+        };
+        const auto json = [&](const QString &file) { return QJsonDocument::fromJson(xtas::test::readFile(QDir(dir).filePath(file))).object(); };
+        const auto masksOf = [&](const QString &bundle) {
+            return json(QStringLiteral("bundles/%1/model.json").arg(bundle)).value(QStringLiteral("config")).toObject().value(QStringLiteral("dropout_masks")).toString();
+        };
+        Run r = runIndex(torch, 0);
+        QVERIFY2(r.code == 0 && r.err.contains(QLatin1String("Hand-Only, seed 1: training ->")), qPrintable(r.err));
+        QCOMPARE(masksOf(QStringLiteral("hand_only_s1")), QStringLiteral("torch"));
+        r = runIndex(fast, 2); // Human-to-Robot, fine-tuned from the torch-masks Hand-Only run
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QCOMPARE(masksOf(QStringLiteral("human_to_robot_s1")), QStringLiteral("fast"));
+        const QJsonObject record = json(QStringLiteral("runs/human_to_robot_s1.json"));
+        QCOMPARE(record.value(QStringLiteral("dropout_masks")).toString(), QStringLiteral("fast"));
+        const QString command = record.value(QStringLiteral("commands")).toArray().at(0).toString();
+        QVERIFY2(command.contains(QLatin1String(" --dropout-masks fast --init ")), qPrintable(command));
+        r = runIndex(fast, 0);
+        QVERIFY2(r.code == 0 && r.err.contains(QLatin1String("Hand-Only, seed 1: training ->")) && !r.err.contains(QLatin1String("reusing")), qPrintable(r.err));
+        QCOMPARE(masksOf(QStringLiteral("hand_only_s1")), QStringLiteral("fast"));
+        r = runIndex(fast, 0);
+        QVERIFY2(r.code == 0 && r.err.contains(QLatin1String("Hand-Only, seed 1: reusing the finished")), qPrintable(r.err));
+        // Bad values are usage errors.
+        r = runXtas(QStringList(torch) << QStringLiteral("--dropout-masks") << QStringLiteral("slow") << QStringLiteral("--out") << dir);
+        QVERIFY2(r.code == 2 && r.err.contains(QLatin1String("--dropout-masks: expected torch or fast, got \"slow\"")), qPrintable(r.err));
+    }
+
     void intentionSbatchScripts()
     {
         const QString dir = path(QStringLiteral("intention-scripts"));

@@ -512,6 +512,7 @@ int runIntention(const QStringList &args)
     parser.addOption({QStringLiteral("seeds"), QStringLiteral("Comma-separated seeds (42,123,456)."), QStringLiteral("LIST")});
     parser.addOption({QStringLiteral("epochs"), QStringLiteral("Epochs of every run (100)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("transfer"), QStringLiteral("Output folder of xtas experiment transfer (offline bundles)."), QStringLiteral("DIR")});
+    parser.addOption(dropoutMasksOption(QStringLiteral("the TCN layers (fine-tuning too)")));
     parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("out"), QStringLiteral("Output folder."), QStringLiteral("DIR")});
     addClusterOptions(parser);
@@ -525,6 +526,8 @@ int runIntention(const QStringList &args)
     if (parser.isSet(QStringLiteral("transfer")))
         o.transferDir = QFileInfo(parser.value(QStringLiteral("transfer"))).absoluteFilePath();
     if (auto code = parseSeeds(parser, cmd, &o.seeds))
+        return *code;
+    if (auto code = parseDropoutMasks(parser, cmd, &o.dropoutMasks))
         return *code;
     int threads = 0;
     if (!intOption(parser, QStringLiteral("epochs"), 1, 100000, &o.epochs) || !intOption(parser, QStringLiteral("threads"), 1, 1024, &threads))
@@ -541,6 +544,7 @@ int runIntention(const QStringList &args)
     const QStringList arguments = canonicalArguments(QStringLiteral("intention"),
         {{QStringLiteral("data"), o.dataset}, {QStringLiteral("seeds"), seedList.join(QLatin1Char(','))},
          {QStringLiteral("epochs"), QString::number(o.epochs)}, {QStringLiteral("transfer"), o.transferDir},
+         {QStringLiteral("dropout-masks"), masksArgument(o.dropoutMasks)},
          {QStringLiteral("threads"), threads > 0 ? QString::number(threads) : QString()}, {QStringLiteral("device"), computeDevice()}},
         o.outDir);
     o.commandLine = QStringLiteral("xtas ") + arguments.join(QLatin1Char(' '));

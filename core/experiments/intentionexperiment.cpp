@@ -131,8 +131,12 @@ QJsonObject runKey(const IntentionOptions &options, const RunSpec &run)
     return {{QStringLiteral("run"), run.name},
             {QStringLiteral("seed"), double(run.seed)},
             {QStringLiteral("epochs"), options.epochs},
-            {QStringLiteral("transfer"), options.transferDir}};
+            {QStringLiteral("transfer"), options.transferDir},
+            {QStringLiteral("dropout_masks"), options.dropoutMasks}};
 }
+
+// What a record written before a key field existed counts as.
+const QJsonObject kKeyDefaults{{QStringLiteral("dropout_masks"), QStringLiteral("torch")}};
 
 // The task model's identity: a run scored with another one (robot_train's labels changed) is stale.
 QString taskHash(const TaskModel &task)
@@ -261,9 +265,10 @@ Expected<void> runIntentionRun(const IntentionOptions &options, int index, const
         if (const QString problem = weightsProblem(offline); !problem.isEmpty())
             return makeError(QStringLiteral("%1: no finished Human-to-Robot bundle of seed %2 in the transfer folder (%3)").arg(offline).arg(seed).arg(problem));
 
+    const QString masks = options.dropoutMasks != ModelConfig().dropoutMasks ? QStringLiteral(" --dropout-masks ") + options.dropoutMasks : QString();
     QStringList commands{QStringLiteral("xtas train --data %1 --domain %2 --split train --val val%3 --epochs %4 --seed %5%6 --out %7")
                              .arg(ds->root, k.domain, k.causal && init.isEmpty() ? QStringLiteral(" --causal") : QString()).arg(options.epochs).arg(seed)
-                             .arg(init.isEmpty() ? QString() : QStringLiteral(" --init ") + init, bundle)};
+                             .arg(masks + (init.isEmpty() ? QString() : QStringLiteral(" --init ") + init), bundle)};
     TrainOptions t;
     t.config = ModelConfig::defaults(QStringLiteral("mstcnpp"));
     t.config.featureDim = train->featureDim();
@@ -273,6 +278,7 @@ Expected<void> runIntentionRun(const IntentionOptions &options, int index, const
     t.recipe.seed = seed;
     t.outDir = bundle;
     t.initBundle = init;
+    t.dropoutMasks = options.dropoutMasks; // fine-tuning too, whatever its source used
     t.data = {{QStringLiteral("dataset"), ds->root}, {QStringLiteral("experiment"), QStringLiteral("intention")}};
     if (auto ok = ensureTrained(*train, &*val, ds->vocabulary, t, what, log, cancel); !ok)
         return Error{ok.error()};
@@ -359,7 +365,7 @@ Expected<IntentionReport> collectIntentionExperiment(const IntentionOptions &opt
         const RunSpec &run = runs[i];
         const QString path = runFile(options, run.name);
         const QString bundle = bundlePath(options, run.kind->kind, run.seed);
-        const RunRecord record = finishedRunRecord(path, runKey(options, run), bundle);
+        const RunRecord record = finishedRunRecord(path, runKey(options, run), bundle, kKeyDefaults);
         if (!record.problem.isEmpty()) {
             missing << QStringLiteral("%1 (run %2: %3)").arg(run.name).arg(i).arg(record.problem);
             continue;
@@ -422,9 +428,10 @@ Expected<IntentionReport> collectIntentionExperiment(const IntentionOptions &opt
     const bool synthetic = ds->metadata.value(QStringLiteral("synthetic")).toBool();
     QString md = QStringLiteral("# Intention prediction, online (robot test split)\n\n");
     md += QStringLiteral("Dataset: `%1`%2. Seeds %3, %4 epochs per run, MS-TCN++ 4x14x64 pretrained on hands and fine-tuned on the robot "
-                         "training split; mean +- sample std over seeds. Produced by:\n\n```\n%5\n```\n\n")
+                         "training split%6; mean +- sample std over seeds. Produced by:\n\n```\n%5\n```\n\n")
               .arg(ds->root, synthetic ? QStringLiteral(" (**synthetic data**, `xtas synth`)") : QString(), seedList.join(QStringLiteral(", ")))
-              .arg(options.epochs).arg(options.commandLine);
+              .arg(options.epochs).arg(options.commandLine)
+              .arg(options.dropoutMasks != ModelConfig().dropoutMasks ? QStringLiteral(", trained with `--dropout-masks %1`").arg(options.dropoutMasks) : QString());
     md += QStringLiteral("## The price of going online\n\n| Model | Acc | Edit | F1@10 | F1@25 | F1@50 |\n|---|---|---|---|---|---|\n");
     QString csv = QStringLiteral("part,method,seed,metric,value\n");
     const auto segRow = [&](const QString &name, const std::function<const SegmentationScores &(const SeedResult &)> &pick) {

@@ -36,6 +36,8 @@ struct IntentionOptions {
     std::vector<std::uint64_t> seeds{42, 123, 456};
     int epochs = 100;
     QString transferDir;  // reuse its bundles/human_to_robot_s* (else trained here, with hand_only_s*)
+    // ModelConfig::dropoutMasks of every run trained here (fine-tuning too), part of its options.
+    QString dropoutMasks = QStringLiteral("torch");
     QString outDir;
     QString commandLine;  // how the experiment was started, recorded in the reports
 };
