@@ -41,6 +41,19 @@ private:
         a[1] = QStringLiteral("intention");
         return a;
     }
+    // For the dropout-masks tests: run I of an experiment in `dir`, a JSON file there, a bundle's masks.
+    static Run runIndexIn(const QString &dir, const QStringList &args, int i)
+    {
+        return runXtas(QStringList(args) << QStringLiteral("--out") << dir << QStringLiteral("--run-index") << QString::number(i));
+    }
+    static QJsonObject jsonIn(const QString &dir, const QString &file)
+    {
+        return QJsonDocument::fromJson(xtas::test::readFile(QDir(dir).filePath(file))).object();
+    }
+    static QString masksIn(const QString &dir, const QString &bundle)
+    {
+        return jsonIn(dir, QStringLiteral("bundles/%1/model.json").arg(bundle)).value(QStringLiteral("config")).toObject().value(QStringLiteral("dropout_masks")).toString();
+    }
 
 private Q_SLOTS:
     void initTestCase()
@@ -191,13 +204,9 @@ private Q_SLOTS:
         torch[5] = QStringLiteral("1");
         const QStringList fast = QStringList(torch) << QStringLiteral("--dropout-masks") << QStringLiteral("fast");
         const QString dir = path(QStringLiteral("masks"));
-        const auto runIndex = [&](const QStringList &args, int i) {
-            return runXtas(QStringList(args) << QStringLiteral("--out") << dir << QStringLiteral("--run-index") << QString::number(i));
-        };
-        const auto json = [&](const QString &file) { return QJsonDocument::fromJson(xtas::test::readFile(QDir(dir).filePath(file))).object(); };
-        const auto masksOf = [&](const QString &bundle) {
-            return json(QStringLiteral("bundles/%1/model.json").arg(bundle)).value(QStringLiteral("config")).toObject().value(QStringLiteral("dropout_masks")).toString();
-        };
+        const auto runIndex = [&](const QStringList &args, int i) { return runIndexIn(dir, args, i); };
+        const auto json = [&](const QString &file) { return jsonIn(dir, file); };
+        const auto masksOf = [&](const QString &bundle) { return masksIn(dir, bundle); };
         Run r = runIndex(torch, 0);
         QVERIFY2(r.code == 0 && r.err.contains(QLatin1String("Hand-Only, seed 1: training ->")), qPrintable(r.err));
         QCOMPARE(masksOf(QStringLiteral("hand_only_s1")), QStringLiteral("torch"));
@@ -285,13 +294,9 @@ private Q_SLOTS:
         torch[5] = QStringLiteral("1");
         const QStringList fast = QStringList(torch) << QStringLiteral("--dropout-masks") << QStringLiteral("fast");
         const QString dir = path(QStringLiteral("intention-masks"));
-        const auto runIndex = [&](const QStringList &args, int i) {
-            return runXtas(QStringList(args) << QStringLiteral("--out") << dir << QStringLiteral("--run-index") << QString::number(i));
-        };
-        const auto json = [&](const QString &file) { return QJsonDocument::fromJson(xtas::test::readFile(QDir(dir).filePath(file))).object(); };
-        const auto masksOf = [&](const QString &bundle) {
-            return json(QStringLiteral("bundles/%1/model.json").arg(bundle)).value(QStringLiteral("config")).toObject().value(QStringLiteral("dropout_masks")).toString();
-        };
+        const auto runIndex = [&](const QStringList &args, int i) { return runIndexIn(dir, args, i); };
+        const auto json = [&](const QString &file) { return jsonIn(dir, file); };
+        const auto masksOf = [&](const QString &bundle) { return masksIn(dir, bundle); };
         Run r = runIndex(torch, 0);
         QVERIFY2(r.code == 0 && r.err.contains(QLatin1String("Hand-Only, seed 1: training ->")), qPrintable(r.err));
         QCOMPARE(masksOf(QStringLiteral("hand_only_s1")), QStringLiteral("torch"));
