@@ -430,13 +430,9 @@ int runArchitectures(const QStringList &args)
         seedList << QString::number(s);
     // Only the counts that take fewer than all seeds, in table order: one spelling per plan.
     QStringList rowSeeds;
-    std::size_t runs = 0;
-    for (const QString &row : o.rows) {
-        const std::size_t n = architectureRowSeeds(o, row).size();
-        runs += n;
-        if (n < o.seeds.size())
+    for (const QString &row : o.rows)
+        if (const std::size_t n = architectureRowSeeds(o, row).size(); n < o.seeds.size())
             rowSeeds << QStringLiteral("%1=%2").arg(row).arg(n);
-    }
     const QStringList arguments = canonicalArguments(QStringLiteral("architectures"),
         {{QStringLiteral("data"), o.dataset}, {QStringLiteral("seeds"), seedList.join(QLatin1Char(','))},
          {QStringLiteral("epochs"), QString::number(o.epochs)}, {QStringLiteral("archs"), o.rows.join(QLatin1Char(','))},
@@ -445,9 +441,10 @@ int runArchitectures(const QStringList &args)
          {QStringLiteral("threads"), threads > 0 ? QString::number(threads) : QString()}, {QStringLiteral("device"), computeDevice()}},
         o.outDir);
     o.commandLine = QStringLiteral("xtas ") + arguments.join(QLatin1Char(' '));
+    const ExperimentPlan plan = architecturePlan(o);
     return runPlanned<ArchitectureReport>(
-        parser, cmd, architecturePlan(o), mode, arguments, threads, o.epochs, rowSeeds.isEmpty() ? QStringLiteral("%1 rows x %2 seeds").arg(o.rows.size()).arg(o.seeds.size())
-                                                                            : QStringLiteral("%1 runs of %2 rows").arg(runs).arg(o.rows.size()),
+        parser, cmd, plan, mode, arguments, threads, o.epochs, rowSeeds.isEmpty() ? QStringLiteral("%1 rows x %2 seeds").arg(o.rows.size()).arg(o.seeds.size())
+                                                                : QStringLiteral("%1 runs of %2 rows").arg(plan.runs.size()).arg(o.rows.size()),
         [&](int i, const RunLog &log, const std::atomic<bool> *cancel) { return runArchitectureRun(o, i, log, cancel); },
         [&](const RunLog &log, const std::atomic<bool> *cancel) { return runArchitectureExperiment(o, log, cancel); },
         [&] { return collectArchitectureExperiment(o); });

@@ -65,9 +65,6 @@ QJsonObject runKey(const ArchitectureOptions &options, const RunSpec &run)
     return key;
 }
 
-// What a record written before a key field existed counts as.
-const QJsonObject kKeyDefaults{{QStringLiteral("dropout_masks"), QStringLiteral("torch")}};
-
 // The architectures whose layers draw dropout masks the ModelConfig::dropoutMasks way (segmentationnet.cpp).
 bool hasTcnLayers(const QString &arch) { return arch != QLatin1String("bilstm") && arch != QLatin1String("asformer"); }
 
@@ -215,7 +212,7 @@ Expected<void> runArchitectureRun(const ArchitectureOptions &options, int index,
     const QString bundle = bundlePath(options, run.name);
     const QString recordPath = runFile(options, run.name);
     const QJsonObject key = runKey(options, run);
-    if (finishedRunRecord(recordPath, key, bundle, kKeyDefaults).problem.isEmpty()) {
+    if (finishedRunRecord(recordPath, key, bundle).problem.isEmpty()) {
         log(QStringLiteral("%1: skipped, %2 is there with the same options and weights").arg(what, recordPath));
         return {};
     }
@@ -298,7 +295,7 @@ Expected<ArchitectureReport> collectArchitectureExperiment(const ArchitectureOpt
     QStringList missing;
     for (std::size_t i = 0; i < runs.size(); ++i) {
         const RunSpec &run = runs[i];
-        const RunRecord record = finishedRunRecord(runFile(options, run.name), runKey(options, run), bundlePath(options, run.name), kKeyDefaults);
+        const RunRecord record = finishedRunRecord(runFile(options, run.name), runKey(options, run), bundlePath(options, run.name));
         if (!record.problem.isEmpty()) {
             missing << QStringLiteral("%1 (run %2: %3)").arg(run.name).arg(i).arg(record.problem);
             continue;

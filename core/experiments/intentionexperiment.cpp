@@ -135,9 +135,6 @@ QJsonObject runKey(const IntentionOptions &options, const RunSpec &run)
             {QStringLiteral("dropout_masks"), options.dropoutMasks}};
 }
 
-// What a record written before a key field existed counts as.
-const QJsonObject kKeyDefaults{{QStringLiteral("dropout_masks"), QStringLiteral("torch")}};
-
 // The task model's identity: a run scored with another one (robot_train's labels changed) is stale.
 QString taskHash(const TaskModel &task)
 {
@@ -365,7 +362,7 @@ Expected<IntentionReport> collectIntentionExperiment(const IntentionOptions &opt
         const RunSpec &run = runs[i];
         const QString path = runFile(options, run.name);
         const QString bundle = bundlePath(options, run.kind->kind, run.seed);
-        const RunRecord record = finishedRunRecord(path, runKey(options, run), bundle, kKeyDefaults);
+        const RunRecord record = finishedRunRecord(path, runKey(options, run), bundle);
         if (!record.problem.isEmpty()) {
             missing << QStringLiteral("%1 (run %2: %3)").arg(run.name).arg(i).arg(record.problem);
             continue;

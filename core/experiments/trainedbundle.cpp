@@ -88,6 +88,12 @@ QString weightsProblem(const QString &folder, const std::optional<QString> &sha)
     return QString();
 }
 
+const QJsonObject &runKeyDefaults()
+{
+    static const QJsonObject defaults{{QStringLiteral("dropout_masks"), QStringLiteral("torch")}};
+    return defaults;
+}
+
 RunRecord finishedRunRecord(const QString &path, const QJsonObject &key, const QString &bundle, const QJsonObject &defaults)
 {
     RunRecord record = readRunRecord(path, key, defaults);

@@ -36,9 +36,13 @@ QString bundleState(const QString &folder);
 // its bundleState().
 QString weightsProblem(const QString &folder, const std::optional<QString> &sha = std::nullopt);
 
+// What a run record written before a key field existed counts as, for every experiment:
+// dropout_masks "torch" (what every run drew before --dropout-masks).
+const QJsonObject &runKeyDefaults();
+
 // readRunRecord(path, key, defaults), and the finished weights in `bundle` must be the ones the record names
 // (model_sha256). `problem`, for "<run> (run <i>: <problem>)": no file (with the bundle's state),
 // not JSON, other options, or "<path> does not describe the weights in <bundle> now; <state>".
-RunRecord finishedRunRecord(const QString &path, const QJsonObject &key, const QString &bundle, const QJsonObject &defaults = {});
+RunRecord finishedRunRecord(const QString &path, const QJsonObject &key, const QString &bundle, const QJsonObject &defaults = runKeyDefaults());
 
 } // namespace xtas

@@ -103,9 +103,6 @@ QJsonObject runKey(const TransferOptions &options, const RunSpec &run)
             {QStringLiteral("dropout_masks"), options.config.dropoutMasks}};
 }
 
-// What a record written before a key field existed counts as.
-const QJsonObject kKeyDefaults{{QStringLiteral("dropout_masks"), QStringLiteral("torch")}};
-
 } // namespace
 
 ExperimentPlan transferPlan(const TransferOptions &options)
@@ -242,7 +239,7 @@ Expected<TransferReport> collectTransferExperiment(const TransferOptions &option
     for (std::size_t i = 0; i < runs.size(); ++i) {
         const RunSpec &run = runs[i];
         const QString path = runFile(out, run.name);
-        const RunRecord record = finishedRunRecord(path, runKey(options, run), out.filePath(QStringLiteral("bundles/%1").arg(run.name)), kKeyDefaults);
+        const RunRecord record = finishedRunRecord(path, runKey(options, run), out.filePath(QStringLiteral("bundles/%1").arg(run.name)));
         if (!record.problem.isEmpty()) {
             missing << QStringLiteral("%1 (run %2: %3)").arg(run.name).arg(i).arg(record.problem);
             continue;
