@@ -1,5 +1,6 @@
 // Intention and mistakes in the workbench: Live mode draws nothing after the playhead and shows
-// what was known at it in the Now / Next panel (scrubbing back shows the past), it refuses an
+// what was known at it in the Now / Next panel (scrubbing back shows the past) and the status bar
+// names the causal model it runs; the Live action (Ctrl+L) turns it on and off; it refuses an
 // offline model with why; detected mistakes become a timeline track and review items that are
 // confirmed into the annotation, dismissed or given another span, each undoable and saved.
 #include "annotation/annotationeditor.h"
@@ -10,6 +11,7 @@
 #include "testutil.h"
 #include "timelinewidget.h"
 
+#include <QAction>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QListWidget>
@@ -69,6 +71,7 @@ private Q_SLOTS:
         QVERIFY2(w->setLiveNow(true, &error), qPrintable(error));
         QVERIFY(w->isLive());
         QCOMPARE(w->liveBundle(), m_causal); // the chosen bundle is offline: the dataset's causal one runs
+        QCOMPARE(w->activeModelText(), QStringLiteral("Live model: toycar-small-causal")); // the one running, not the chosen one
         QVERIFY(!w->timeline()->hasGroundTruth()); // nothing from the future, the ground truth neither
         const StreamTrace *trace = w->liveTrace(QStringLiteral("robot_001_left"));
         QVERIFY(trace && !trace->frames.empty());
@@ -110,6 +113,23 @@ private Q_SLOTS:
         QVERIFY(!w->isLive());
         QVERIFY(w->timeline()->hasGroundTruth());
         QVERIFY(!track(*w, QStringLiteral("Live action")));
+        QCOMPARE(w->activeModelText(), QStringLiteral("Model: toycar-small"));
+    }
+
+    // The Live action as a user fires it (Ctrl+L, the menu, the transport button) turns Live on
+    // and off; it once crashed the workbench (an empty slot connected to it).
+    void liveActionTurnsLiveOnAndOff()
+    {
+        auto w = openWindow();
+        QAction *live = w->action(QStringLiteral("live"));
+        QVERIFY(live && live->shortcut() == QKeySequence(Qt::CTRL | Qt::Key_L));
+        live->trigger();
+        QVERIFY(w->isLive());
+        QVERIFY(live->isChecked());
+        QVERIFY(!w->timeline()->hasGroundTruth());
+        live->trigger();
+        QVERIFY(!w->isLive());
+        QVERIFY(w->timeline()->hasGroundTruth());
     }
 
     void liveRefusesWithoutACausalModel()

@@ -68,7 +68,8 @@ void MainWindow::createIntentActions()
     const auto add = [&](const QString &text, const QString &name, std::function<void()> slot) {
         auto *a = new QAction(text, this);
         a->setObjectName(name);
-        connect(a, &QAction::triggered, this, std::move(slot));
+        if (slot) // an empty std::function connected would throw when the action fires
+            connect(a, &QAction::triggered, this, std::move(slot));
         model->insertAction(before, a);
         return a;
     };
@@ -306,6 +307,7 @@ Job *MainWindow::setLive(bool on)
         const QSignalBlocker block(toggle);
         toggle->setChecked(on);
     }
+    showActiveModel();
     if (!on) {
         // The ground truth and the offline tracks come back.
         m_timeline->setMessage(QString());

@@ -9,6 +9,7 @@
 #include "jobs/processjob.h"
 #include "jobs/threadjob.h"
 #include "jobspanel.h"
+#include "ml/modelbundle.h"
 #include "ml/overlaypredictor.h"
 #include "reviewpanel.h"
 #include "settingsdialog.h"
@@ -137,6 +138,17 @@ void MainWindow::showActiveModel()
 {
     const QString bundle = m_session->bundle();
     m_reviewPanel->setSetSafeAvailable(m_session->bundleIsCalibrated());
+    if (m_live && !m_tracesBundle.isEmpty()) {
+        // Live runs a causal model, often not the chosen (offline) one: the label names the one running.
+        auto live = ModelBundle::read(m_tracesBundle);
+        const QString name = QFileInfo(m_tracesBundle).fileName();
+        m_modelLabel->setText(live && !live->calibration.isEmpty() ? tr("Live model: %1").arg(name) : tr("Live model: %1 (not calibrated)").arg(name));
+        m_modelLabel->setToolTip(bundle.isEmpty() || bundle == m_tracesBundle
+                                     ? QDir::toNativeSeparators(m_tracesBundle)
+                                     : tr("%1 runs Live (it is causal); %2 is the model for everything else")
+                                           .arg(QDir::toNativeSeparators(m_tracesBundle), QDir::toNativeSeparators(bundle)));
+        return;
+    }
     if (bundle.isEmpty()) {
         m_modelLabel->setText(tr("No model"));
         m_modelLabel->setToolTip(tr("Choose a model bundle in the Model menu"));
