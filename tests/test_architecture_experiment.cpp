@@ -56,7 +56,7 @@ private:
             return;
         const Run r = runXtas(args() << QStringLiteral("--out") << local());
         QVERIFY2(r.code == 0, qPrintable(r.err));
-        QVERIFY2(r.err.contains(QLatin1String("2 rows x 2 seeds, 1 epochs, 1 threads on cpu")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QLatin1String("2 rows x 2 seeds, 1 epoch, 1 thread on cpu")), qPrintable(r.err));
         QVERIFY2(r.out.startsWith(QLatin1String("# Architecture selection (hand validation split)")), qPrintable(r.out));
     }
 
@@ -357,7 +357,7 @@ private Q_SLOTS:
         QVERIFY(!QFileInfo::exists(dir));
         const Run r = runXtas(QStringList(a) << QStringLiteral("--row-seeds") << QStringLiteral("tcn=1") << QStringLiteral("--out") << dir);
         QVERIFY2(r.code == 0, qPrintable(r.err));
-        QVERIFY2(r.err.contains(QLatin1String("1 runs of 1 rows")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QLatin1String("1 run of 1 row")), qPrintable(r.err));
         QVERIFY(QFileInfo::exists(QDir(dir).filePath(QStringLiteral("runs/tcn_s1.json"))));
         QVERIFY(!QFileInfo::exists(QDir(dir).filePath(QStringLiteral("runs/tcn_s2.json"))));
         const QJsonObject row = readJson(QDir(dir).filePath(QStringLiteral("table.json"))).value(QStringLiteral("rows")).toArray().at(0).toObject();

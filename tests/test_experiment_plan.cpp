@@ -152,7 +152,7 @@ private Q_SLOTS:
         QVERIFY2(!r.err.contains(QLatin1String("[hand_only_s1]")), qPrintable(r.err)); // in process
         r = runXtas(QStringList(oneSeed) << QStringLiteral("--jobs") << QStringLiteral("2") << QStringLiteral("--out") << two);
         QVERIFY2(r.code == 0, qPrintable(r.err));
-        QVERIFY2(r.err.contains(QLatin1String("1 seeds x 3 runs, 1 epochs, 2 runs at a time with 1 threads each on cpu")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QLatin1String("1 seed x 3 runs, 1 epoch, 2 runs at a time with 1 thread each on cpu")), qPrintable(r.err));
         QVERIFY2(r.err.contains(QStringLiteral("[hand_only_s1] Hand-Only, seed 1: training -> %1/bundles/hand_only_s1").arg(two)), qPrintable(r.err));
         const qsizetype handDone = r.err.indexOf(QLatin1String("run 0 of 3 (hand_only_s1): done"));
         const qsizetype fineTuning = r.err.indexOf(QLatin1String("run 2 of 3 (human_to_robot_s1): started"));

@@ -1,6 +1,7 @@
 #include "cliutil.h"
 #include "commands.h"
 
+#include "common/counted.h"
 #include "experiments/architectureexperiment.h"
 #include "experiments/conformalexperiment.h"
 #include "experiments/experimentplan.h"
@@ -254,7 +255,7 @@ int runPlanned(const QCommandLineParser &parser, const QString &cmd, const Exper
         if (std::size_t(mode.runIndex) >= plan.runs.size())
             return usageError(parser, cmd, QStringLiteral("--run-index %1: the plan has runs 0 to %2").arg(mode.runIndex).arg(int(plan.runs.size()) - 1));
         err() << "xtas " << cmd << ": run " << mode.runIndex << " of " << plan.runs.size() << " (" << plan.runs[std::size_t(mode.runIndex)].name
-              << "), " << epochs << " epochs, " << used << " threads on " << computeDevice() << "\n";
+              << "), " << counted(epochs, QStringLiteral("epoch")) << ", " << counted(used, QStringLiteral("thread")) << " on " << computeDevice() << "\n";
         err().flush();
         if (auto ok = runOne(mode.runIndex, logLine, &interruptFlag()); !ok) {
             err() << "xtas " << cmd << ": " << ok.error() << "\n";
@@ -265,8 +266,8 @@ int runPlanned(const QCommandLineParser &parser, const QString &cmd, const Exper
         return 0;
     }
     if (mode.jobs > 1) {
-        err() << "xtas " << cmd << ": " << runs << ", " << epochs << " epochs, " << mode.jobs << " runs at a time with " << threads << " threads each on "
-              << computeDevice() << "\n";
+        err() << "xtas " << cmd << ": " << runs << ", " << counted(epochs, QStringLiteral("epoch")) << ", " << mode.jobs << " runs at a time with "
+              << counted(threads, QStringLiteral("thread")) << " each on " << computeDevice() << "\n";
         err().flush();
         if (auto ok = runInChildren(plan, arguments, mode.jobs, threads); !ok) {
             err() << "xtas " << cmd << ": " << ok.error() << "\n";
@@ -274,7 +275,8 @@ int runPlanned(const QCommandLineParser &parser, const QString &cmd, const Exper
         }
         return printCollected(collect(), cmd);
     }
-    err() << "xtas " << cmd << ": " << runs << ", " << epochs << " epochs, " << used << " threads on " << computeDevice() << "\n";
+    err() << "xtas " << cmd << ": " << runs << ", " << counted(epochs, QStringLiteral("epoch")) << ", " << counted(used, QStringLiteral("thread")) << " on "
+          << computeDevice() << "\n";
     err().flush();
     auto report = runAll(logLine, &interruptFlag());
     if (!report) {
@@ -346,7 +348,7 @@ int runTransfer(const QStringList &args)
         o.outDir);
     o.commandLine = QStringLiteral("xtas ") + arguments.join(QLatin1Char(' '));
     return runPlanned<TransferReport>(
-        parser, cmd, transferPlan(o), mode, arguments, threads, o.epochs, QStringLiteral("%1 seeds x 3 runs").arg(o.seeds.size()),
+        parser, cmd, transferPlan(o), mode, arguments, threads, o.epochs, counted(qint64(o.seeds.size()), QStringLiteral("seed")) + QStringLiteral(" x 3 runs"),
         [&](int i, const RunLog &log, const std::atomic<bool> *cancel) { return runTransferRun(o, i, log, cancel); },
         [&](const RunLog &log, const std::atomic<bool> *cancel) { return runTransferExperiment(o, log, cancel); },
         [&] { return collectTransferExperiment(o); });
@@ -508,7 +510,8 @@ int runIntention(const QStringList &args)
     parser.addOption({QStringLiteral("data"), QStringLiteral("Dataset folder."), QStringLiteral("DS")});
     parser.addOption({QStringLiteral("seeds"), QStringLiteral("Comma-separated seeds (42,123,456)."), QStringLiteral("LIST")});
     parser.addOption({QStringLiteral("epochs"), QStringLiteral("Epochs of every run (100)."), QStringLiteral("N")});
-    parser.addOption({QStringLiteral("transfer"), QStringLiteral("Output folder of xtas experiment transfer (offline bundles)."), QStringLiteral("DIR")});
+    parser.addOption({QStringLiteral("transfer"), QStringLiteral("Output folder of xtas experiment transfer (offline bundles, trained\n"
+                                                                 "for the same --epochs with the same --dropout-masks)."), QStringLiteral("DIR")});
     parser.addOption(dropoutMasksOption(QStringLiteral("the TCN layers (fine-tuning too)")));
     parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("out"), QStringLiteral("Output folder."), QStringLiteral("DIR")});

@@ -1,6 +1,7 @@
 #include "experiments/architectureexperiment.h"
 
 #include "common/atomicfile.h"
+#include "common/counted.h"
 #include "data/dataset.h"
 #include "eval/seedstats.h"
 #include "experiments/trainedbundle.h"
@@ -336,12 +337,12 @@ Expected<ArchitectureReport> collectArchitectureExperiment(const ArchitectureOpt
     const bool synthetic = ds->metadata.value(QStringLiteral("synthetic")).toBool();
     const QLocale english(QLocale::English);
     QString md = QStringLiteral("# Architecture selection (hand validation split)\n\n");
-    md += QStringLiteral("Dataset: `%1`%2. Every architecture trained on %3 (%4 scored after every epoch) and scored on %4; seeds %5, %6 "
-                         "epochs, mean +- sample std over a row's seeds (Seeds: how many of them, the first ones; a row of one seed "
+    md += QStringLiteral("Dataset: `%1`%2. Every architecture trained on %3 (%4 scored after every epoch) and scored on %4; seeds %5, %6, "
+                         "mean +- sample std over a row's seeds (Seeds: how many of them, the first ones; a row of one seed "
                          "has no std). Parameters: trainable, for the data's %7-d features and %8 classes.\n\n")
               .arg(ds->root, synthetic ? QStringLiteral(" (**synthetic data**, `xtas synth`)") : QString(), kTrainSplit, kValSplit,
                    seedList.join(QStringLiteral(", ")))
-              .arg(options.epochs).arg(dataConfig.value(QStringLiteral("feature_dim")).toInt()).arg(dataConfig.value(QStringLiteral("classes")).toInt());
+              .arg(counted(options.epochs, QStringLiteral("epoch"))).arg(dataConfig.value(QStringLiteral("feature_dim")).toInt()).arg(dataConfig.value(QStringLiteral("classes")).toInt());
     md += QStringLiteral("| Architecture | Parameters | Edit | F1@10 | F1@25 | F1@50 | Acc | Seeds |\n|---|---|---|---|---|---|---|---|\n");
     QJsonArray rowsJson;
     QStringList commands;

@@ -2,6 +2,7 @@
 
 #include "common/atomicfile.h"
 #include "common/chart.h"
+#include "common/counted.h"
 #include "common/textio.h"
 #include "data/dataset.h"
 #include "eval/seedstats.h"
@@ -424,10 +425,10 @@ Expected<IntentionReport> collectIntentionExperiment(const IntentionOptions &opt
         seedList << QString::number(s);
     const bool synthetic = ds->metadata.value(QStringLiteral("synthetic")).toBool();
     QString md = QStringLiteral("# Intention prediction, online (robot test split)\n\n");
-    md += QStringLiteral("Dataset: `%1`%2. Seeds %3, %4 epochs per run, MS-TCN++ 4x14x64 pretrained on hands and fine-tuned on the robot "
+    md += QStringLiteral("Dataset: `%1`%2. Seeds %3, %4 per run, MS-TCN++ 4x14x64 pretrained on hands and fine-tuned on the robot "
                          "training split%6; mean +- sample std over seeds. Produced by:\n\n```\n%5\n```\n\n")
               .arg(ds->root, synthetic ? QStringLiteral(" (**synthetic data**, `xtas synth`)") : QString(), seedList.join(QStringLiteral(", ")))
-              .arg(options.epochs).arg(options.commandLine)
+              .arg(counted(options.epochs, QStringLiteral("epoch"))).arg(options.commandLine)
               .arg(options.dropoutMasks != ModelConfig().dropoutMasks ? QStringLiteral(", trained with `--dropout-masks %1`").arg(options.dropoutMasks) : QString());
     md += QStringLiteral("## The price of going online\n\n| Model | Acc | Edit | F1@10 | F1@25 | F1@50 |\n|---|---|---|---|---|---|\n");
     QString csv = QStringLiteral("part,method,seed,metric,value\n");

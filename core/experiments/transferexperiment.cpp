@@ -1,6 +1,7 @@
 #include "experiments/transferexperiment.h"
 
 #include "common/atomicfile.h"
+#include "common/counted.h"
 #include "common/textio.h"
 #include "data/dataset.h"
 #include "eval/seedstats.h"
@@ -287,9 +288,9 @@ Expected<TransferReport> collectTransferExperiment(const TransferOptions &option
     const bool synthetic = ds->metadata.value(QStringLiteral("synthetic")).toBool();
     QString md = QStringLiteral("# Human-to-robot transfer (robot test split)\n\n");
     const bool fastMasks = options.config.dropoutMasks != ModelConfig().dropoutMasks;
-    md += QStringLiteral("Dataset: `%1`%2. Seeds %3, %4 epochs, %5%6, mean +- sample std over seeds.\n\n")
+    md += QStringLiteral("Dataset: `%1`%2. Seeds %3, %4, %5%6, mean +- sample std over seeds.\n\n")
               .arg(ds->root, synthetic ? QStringLiteral(" (**synthetic data**, `xtas synth`)") : QString(), seedList.join(QStringLiteral(", ")))
-              .arg(options.epochs).arg(options.config.arch,
+              .arg(counted(options.epochs, QStringLiteral("epoch"))).arg(options.config.arch,
                                        fastMasks ? QStringLiteral(" with `--dropout-masks %1`").arg(options.config.dropoutMasks) : QString());
     if (vlm)
         md += QStringLiteral("The + VLM row: %1; edit-safe acceptance (an audit rule that uses the ground truth).\n\n").arg(vlmDescription);
