@@ -4,7 +4,8 @@
 // the transfer and the intention experiment (its plan's waves and dependencies too),
 // --jobs N (the runs as child processes, the same table as in process; a failed run stops the
 // launching; usage errors), --dropout-masks as a run option (not reused, refused by collect, in the
-// commands), xtas extract --shard i/n (every stream in exactly one shard, deterministic; usage
+// commands), a fine-tuning run made stale by its source trained again (trained again, refused by
+// collect), xtas extract --shard i/n (every stream in exactly one shard, deterministic; usage
 // errors), and --device (cpu works; cuda is refused on a LibTorch without CUDA).
 #include "data/dataset.h"
 #include "experiments/intentionexperiment.h"
@@ -250,6 +251,47 @@ private Q_SLOTS:
         QVERIFY(xtas::test::readFile(QDir(scripts).filePath(QStringLiteral("submit.sbatch"))).contains("--dropout-masks fast --threads 1"));
         r = runXtas(QStringList(torch) << QStringLiteral("--dropout-masks") << QStringLiteral("bernoulli") << QStringLiteral("--out") << dir);
         QVERIFY2(r.code == 2 && r.err.contains(QLatin1String("--dropout-masks: expected torch or fast")), qPrintable(r.err));
+    }
+
+    void fineTuningFollowsItsSource()
+    {
+        // A fine-tuning run records the SHA-256 of the weights it started from: once its source
+        // is trained again (here for 2 epochs instead of 1), collect refuses it, naming why, and
+        // the same options train it again rather than reuse it.
+        QStringList once = transferArgs();
+        once[5] = QStringLiteral("1");
+        QStringList twice = once;
+        twice[7] = QStringLiteral("2");
+        const QString dir = path(QStringLiteral("source"));
+        for (int i : {0, 1, 2}) {
+            const Run r = runIndexIn(dir, once, i);
+            QVERIFY2(r.code == 0, qPrintable(r.err));
+        }
+        const auto shaOf = [&](const QString &bundle) {
+            return jsonIn(dir, QStringLiteral("bundles/%1/model.json").arg(bundle)).value(QStringLiteral("files")).toObject().value(QStringLiteral("model.pt")).toString();
+        };
+        const auto initShaOf = [&] {
+            return jsonIn(dir, QStringLiteral("bundles/human_to_robot_s1/model.json")).value(QStringLiteral("init_sha256")).toString();
+        };
+        const QString first = shaOf(QStringLiteral("hand_only_s1"));
+        QCOMPARE(first.size(), 64);
+        QCOMPARE(initShaOf(), first);
+        Run r = runXtas(QStringList(once) << QStringLiteral("--collect") << dir);
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        r = runIndexIn(dir, once, 2);
+        QVERIFY2(r.code == 0 && r.err.contains(QLatin1String("Human-to-Robot, seed 1: reusing the finished")), qPrintable(r.err));
+
+        r = runIndexIn(dir, twice, 0);
+        QVERIFY2(r.code == 0 && r.err.contains(QLatin1String("Hand-Only, seed 1: training ->")), qPrintable(r.err));
+        QVERIFY(shaOf(QStringLiteral("hand_only_s1")) != first);
+        r = runXtas(QStringList(once) << QStringLiteral("--collect") << dir);
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.err.contains(QLatin1String("human_to_robot_s1 (run 2: ")) && r.err.contains(QLatin1String("whose weights have changed since")),
+                 qPrintable(r.err));
+        r = runIndexIn(dir, once, 2);
+        QVERIFY2(r.code == 0 && r.err.contains(QLatin1String("Human-to-Robot, seed 1: training ->")) && !r.err.contains(QLatin1String("reusing")),
+                 qPrintable(r.err));
+        QCOMPARE(initShaOf(), shaOf(QStringLiteral("hand_only_s1")));
     }
 
     void intentionPlanWaves()

@@ -468,6 +468,9 @@ private Q_SLOTS:
         auto tuned = trainModel(train, nullptr, fiveClasses(), ft);
         QVERIFY2(tuned.ok(), qPrintable(tuned.error()));
         QCOMPARE(tuned->init, src->folder);
+        QCOMPARE(tuned->initSha256, src->sha256(QStringLiteral("model.pt"))); // the weights it started from
+        QCOMPARE(ModelBundle::read(ft.outDir)->initSha256, tuned->initSha256);
+        QVERIFY(read->initSha256.isEmpty() && !read->toJson().contains(QStringLiteral("init_sha256")));
         QCOMPARE(tuned->config.arch, QStringLiteral("mstcn"));
         QVERIFY(tuned->history[0].trainLoss < src->history[0].trainLoss);
         // A vocabulary that differs from the source bundle's is refused.
@@ -561,6 +564,10 @@ private Q_SLOTS:
         QVERIFY2(mismatch.error().contains(QStringLiteral("do not fit the architecture")), qPrintable(mismatch.error()));
         QFile::remove(dir.filePath(QStringLiteral("m/model.pt")));
         QVERIFY(Segmenter::load(dir.filePath(QStringLiteral("m"))).error().contains(QStringLiteral("the weights are missing")));
+        json = QJsonDocument::fromJson(readFile(dir.filePath(QStringLiteral("m/model.json")))).object();
+        json.insert(QStringLiteral("init_sha256"), QStringLiteral("not a checksum"));
+        test::writeFile(dir.filePath(QStringLiteral("m/model.json")), QJsonDocument(json).toJson());
+        QVERIFY(ModelBundle::read(dir.filePath(QStringLiteral("m"))).error().contains(QStringLiteral("model.json: init_sha256 must be a SHA-256 in hex")));
         test::writeFile(dir.filePath(QStringLiteral("m/model.json")), "{");
         QVERIFY(Segmenter::load(dir.filePath(QStringLiteral("m"))).error().contains(QStringLiteral("model.json: invalid JSON")));
         // Training data that does not fit.

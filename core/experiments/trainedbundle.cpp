@@ -17,6 +17,19 @@ bool sameArchitecture(const ModelConfig &a, const ModelConfig &b)
            a.featureMaps == b.featureMaps && a.dropout == b.dropout && a.channelMasking == b.channelMasking && a.featureDim == b.featureDim;
 }
 
+// Empty while a fine-tuned bundle's source still holds the weights it started from (or the bundle
+// recorded none: trained from scratch, or before the checksum was kept), else what changed.
+QString sourceProblem(const ModelBundle &b)
+{
+    if (b.init.isEmpty() || b.initSha256.isEmpty())
+        return QString();
+    auto source = ModelBundle::read(b.init);
+    if (source && source->sha256(QStringLiteral("model.pt")) == b.initSha256)
+        return QString();
+    return QStringLiteral("fine-tuned from %1, whose weights have changed since (%2)")
+        .arg(b.init, source ? QStringLiteral("trained again") : source.error());
+}
+
 } // namespace
 
 Expected<void> ensureTrained(const TrainingSet &train, const TrainingSet *validation, const Vocabulary &vocabulary, TrainOptions options,
@@ -24,13 +37,15 @@ Expected<void> ensureTrained(const TrainingSet &train, const TrainingSet *valida
 {
     const QString bundle = options.outDir;
     auto existing = ModelBundle::read(bundle);
-    // The same run: epochs, seed, architecture (causal included) and the bundle it started from.
+    // The same run: epochs, seed, architecture (causal included) and the bundle it started from,
+    // with the weights it had then (a source trained again makes its fine-tuning stale).
     ModelConfig wanted = options.config;
     if (options.causal)
         wanted.causal = *options.causal;
     const bool sameInit = existing && (existing->init.isEmpty() || options.initBundle.isEmpty()
                                            ? existing->init.isEmpty() == options.initBundle.isEmpty()
-                                           : QFileInfo(existing->init).absoluteFilePath() == QFileInfo(options.initBundle).absoluteFilePath());
+                                           : QFileInfo(existing->init).absoluteFilePath() == QFileInfo(options.initBundle).absoluteFilePath() &&
+                                                 sourceProblem(*existing).isEmpty());
     // How the masks are drawn changes the run (not the network): what trainModel will use.
     QString masks = options.dropoutMasks.value_or(wanted.dropoutMasks);
     if (!options.dropoutMasks && !options.initBundle.isEmpty())
@@ -85,6 +100,8 @@ QString weightsProblem(const QString &folder, const std::optional<QString> &sha)
     auto b = ModelBundle::read(folder);
     if (!b || b->state != QLatin1String("complete") || (sha && b->sha256(QStringLiteral("model.pt")) != *sha))
         return bundleState(folder);
+    if (const QString source = sourceProblem(*b); !source.isEmpty())
+        return QStringLiteral("bundle complete, but %1").arg(source);
     return QString();
 }
 

@@ -18,6 +18,7 @@
 namespace xtas {
 
 // `options.outDir` is the bundle. `log` receives "reusing ..." / "training ..." and every epoch.
+// A fine-tuning run is the same run only while its source holds the weights it started from.
 // A run from scratch is the same run only with the same architecture (stages, layers, maps,
 // dropout, channel masking, feature dimension) too; a fine-tuning run takes its source's. Either
 // way it must have drawn its dropout masks the same way (options.dropoutMasks, else the config's,
@@ -32,8 +33,8 @@ Expected<SegmentationScores> scoreBundle(const QString &bundle, const Dataset &d
 // "bundle complete after 2 of 2 epochs", "bundle interrupted after 1 of 100 epochs", "no bundle".
 QString bundleState(const QString &folder);
 
-// Empty when `folder` holds finished weights (with this SHA-256 of model.pt, when given), else
-// its bundleState().
+// Empty when `folder` holds finished weights (with this SHA-256 of model.pt, when given) and, when
+// fine-tuned, its source still holds the weights it started from; else what is wrong.
 QString weightsProblem(const QString &folder, const std::optional<QString> &sha = std::nullopt);
 
 // What a run record written before a key field existed counts as, for every experiment:

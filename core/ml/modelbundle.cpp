@@ -83,6 +83,8 @@ QJsonObject ModelBundle::toJson() const
                      {QStringLiteral("state"), state},
                      {QStringLiteral("data"), data},
                      {QStringLiteral("history"), epochs}};
+    if (!initSha256.isEmpty())
+        root.insert(QStringLiteral("init_sha256"), initSha256);
     if (!calibration.isEmpty())
         root.insert(QStringLiteral("calibration"), calibration);
     if (!files.isEmpty())
@@ -121,6 +123,7 @@ Expected<ModelBundle> ModelBundle::fromJson(const QJsonObject &o, const QString 
     b.recipe.batchSize = r.value(QStringLiteral("batch_size")).toInt(b.recipe.batchSize);
     b.recipe.seed = o.value(QStringLiteral("seed")).toString().toULongLong();
     b.init = o.value(QStringLiteral("init")).toString();
+    b.initSha256 = o.value(QStringLiteral("init_sha256")).toString();
     b.state = o.value(QStringLiteral("state")).toString(QStringLiteral("complete"));
     b.data = o.value(QStringLiteral("data")).toObject();
     if (const QJsonValue top = o.value(QStringLiteral("feature_dim")); !top.isUndefined() && top.toInt(-1) != b.config.featureDim)
@@ -128,12 +131,13 @@ Expected<ModelBundle> ModelBundle::fromJson(const QJsonObject &o, const QString 
     b.calibration = o.value(QStringLiteral("calibration")).toObject();
     if (auto ok = checkCalibration(b.calibration, b.config.classes, where); !ok)
         return Error{ok.error()};
+    static const QRegularExpression hex(QStringLiteral("^[0-9a-f]{64}$"));
+    if (o.contains(QStringLiteral("init_sha256")) && !hex.match(b.initSha256).hasMatch())
+        return makeError(QStringLiteral("%1: init_sha256 must be a SHA-256 in hex").arg(where));
     b.files = o.value(QStringLiteral("files")).toObject();
-    for (auto it = b.files.constBegin(); it != b.files.constEnd(); ++it) {
-        static const QRegularExpression hex(QStringLiteral("^[0-9a-f]{64}$"));
+    for (auto it = b.files.constBegin(); it != b.files.constEnd(); ++it)
         if (!hex.match(it.value().toString()).hasMatch())
             return makeError(QStringLiteral("%1: files.%2 must be a SHA-256 in hex").arg(where, it.key()));
-    }
     for (const QJsonValue &v : o.value(QStringLiteral("history")).toArray()) {
         const QJsonObject e = v.toObject();
         EpochRecord rec;

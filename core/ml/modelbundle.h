@@ -41,6 +41,7 @@ struct ModelBundle {
     qint64 parameters = 0;
     TrainRecipe recipe;
     QString init;            // source bundle folder, empty for random initialisation
+    QString initSha256;      // SHA-256 (hex) of the source's model.pt when fine-tuning started; empty if unknown
     QString state = QStringLiteral("complete"); // "training", "interrupted" or "complete"
     QJsonObject data;        // what it was trained on: dataset, domain, split, streams, frames
     QJsonObject calibration; // temperature, conformal thresholds (uncertainty stage)

@@ -159,6 +159,7 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
                                  .arg(init->jsonPath()).arg(init->vocabulary.size()).arg(vocabulary.size()));
         bundle.config = init->config;
         bundle.init = init->folder;
+        bundle.initSha256 = init->sha256(QStringLiteral("model.pt"));
         source = *init;
     }
     if (options.causal)
@@ -210,6 +211,7 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
             return makeError(QStringLiteral("cannot resume: %1; start again into another --out").arg(ok.error()));
         bundle.files = previous->files;
         bundle.history = previous->history;
+        bundle.initSha256 = previous->initSha256; // what its first epoch started from
         startEpoch = int(previous->history.size());
     } else if (QFileInfo::exists(bundle.jsonPath())) {
         return makeError(QStringLiteral("%1: a model bundle is already there; choose another --out, or --resume an interrupted run")
