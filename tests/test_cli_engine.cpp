@@ -379,6 +379,15 @@ private Q_SLOTS:
         QVERIFY(i.out.contains(QStringLiteral("| Causal |")));
         QVERIFY(QFileInfo::exists(istudy + QStringLiteral("/intention.json")));
         QVERIFY(QFileInfo::exists(istudy + QStringLiteral("/intention_next_coverage.png")));
+        // Offline bundles trained otherwise (epochs or dropout masks) are refused, naming both.
+        for (const QStringList &other : {QStringList{QStringLiteral("--epochs"), QStringLiteral("2")},
+                                         QStringList{QStringLiteral("--epochs"), QStringLiteral("1"), QStringLiteral("--dropout-masks"), QStringLiteral("fast")}}) {
+            const Run refused = runXtas(QStringList{QStringLiteral("experiment"), QStringLiteral("intention"), QStringLiteral("--data"), m_data,
+                                                    QStringLiteral("--transfer"), out, QStringLiteral("--seeds"), QStringLiteral("1"),
+                                                    QStringLiteral("--out"), m_dir.filePath(QStringLiteral("istudy-") + other.join(QString()))} + other);
+            QCOMPARE(refused.code, 1);
+            QVERIFY2(refused.err.contains(QStringLiteral("was trained for 1 epoch with torch dropout masks, this experiment trains for")), qPrintable(refused.err));
+        }
     }
 };
 

@@ -445,8 +445,8 @@ int runArchitectures(const QStringList &args)
     o.commandLine = QStringLiteral("xtas ") + arguments.join(QLatin1Char(' '));
     const ExperimentPlan plan = architecturePlan(o);
     return runPlanned<ArchitectureReport>(
-        parser, cmd, plan, mode, arguments, threads, o.epochs, rowSeeds.isEmpty() ? QStringLiteral("%1 rows x %2 seeds").arg(o.rows.size()).arg(o.seeds.size())
-                                                                : QStringLiteral("%1 runs of %2 rows").arg(plan.runs.size()).arg(o.rows.size()),
+        parser, cmd, plan, mode, arguments, threads, o.epochs, rowSeeds.isEmpty() ? QStringLiteral("%1 x %2").arg(counted(o.rows.size(), QStringLiteral("row")), counted(qint64(o.seeds.size()), QStringLiteral("seed")))
+                                                                : QStringLiteral("%1 of %2").arg(counted(qint64(plan.runs.size()), QStringLiteral("run")), counted(o.rows.size(), QStringLiteral("row"))),
         [&](int i, const RunLog &log, const std::atomic<bool> *cancel) { return runArchitectureRun(o, i, log, cancel); },
         [&](const RunLog &log, const std::atomic<bool> *cancel) { return runArchitectureExperiment(o, log, cancel); },
         [&] { return collectArchitectureExperiment(o); });
@@ -550,7 +550,7 @@ int runIntention(const QStringList &args)
     o.commandLine = QStringLiteral("xtas ") + arguments.join(QLatin1Char(' '));
     const ExperimentPlan plan = intentionPlan(o);
     return runPlanned<IntentionReport>(
-        parser, cmd, plan, mode, arguments, threads, o.epochs, QStringLiteral("%1 seeds x %2 runs").arg(o.seeds.size()).arg(plan.runs.size() / o.seeds.size()),
+        parser, cmd, plan, mode, arguments, threads, o.epochs, QStringLiteral("%1 x %2").arg(counted(qint64(o.seeds.size()), QStringLiteral("seed")), counted(qint64(plan.runs.size() / o.seeds.size()), QStringLiteral("run"))),
         [&](int i, const RunLog &log, const std::atomic<bool> *cancel) { return runIntentionRun(o, i, log, cancel); },
         [&](const RunLog &log, const std::atomic<bool> *cancel) { return runIntentionExperiment(o, log, cancel); },
         [&] { return collectIntentionExperiment(o); });

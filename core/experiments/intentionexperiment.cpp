@@ -259,9 +259,19 @@ Expected<void> runIntentionRun(const IntentionOptions &options, int index, const
                                  .arg(what, info(k.init).name).arg(seed).arg(runName(k.init, seed)).arg(needed).arg(init, problem));
         }
     const QString offline = offlineBundle(options, seed);
-    if (k.kind == Kind::Causal && !options.transferDir.isEmpty())
+    if (k.kind == Kind::Causal && !options.transferDir.isEmpty()) {
         if (const QString problem = weightsProblem(offline); !problem.isEmpty())
             return makeError(QStringLiteral("%1: no finished Human-to-Robot bundle of seed %2 in the transfer folder (%3)").arg(offline).arg(seed).arg(problem));
+        // The price of going online compares like with like: the offline model trained as long, with the same masks.
+        auto b = ModelBundle::read(offline);
+        if (!b)
+            return Error{b.error()};
+        if (b->recipe.epochs != options.epochs || b->config.dropoutMasks != options.dropoutMasks)
+            return makeError(QStringLiteral("%1 was trained for %2 with %3 dropout masks, this experiment trains for %4 with %5 ones: run the "
+                                            "transfer study with the same --epochs and --dropout-masks, or leave out --transfer")
+                                 .arg(offline, counted(b->recipe.epochs, QStringLiteral("epoch")), b->config.dropoutMasks,
+                                      counted(options.epochs, QStringLiteral("epoch")), options.dropoutMasks));
+    }
 
     const QString masks = options.dropoutMasks != ModelConfig().dropoutMasks ? QStringLiteral(" --dropout-masks ") + options.dropoutMasks : QString();
     QStringList commands{QStringLiteral("xtas train --data %1 --domain %2 --split train --val val%3 --epochs %4 --seed %5%6 --out %7")
