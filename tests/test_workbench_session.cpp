@@ -1,6 +1,7 @@
 // The workbench between sessions and its small courtesies (issue 16): the annotator's name as
 // the author of edits, recent datasets, picking up where the last session stopped, status
-// messages for undo and redo, shortcuts in tooltips, and a stream marked done or approved.
+// messages for undo and redo, shortcuts in tooltips, a stream marked done or approved, and a
+// problem met opening a dataset kept in the status line.
 // Settings go to a temporary folder.
 #include "datasettreemodel.h"
 #include "inspectorpanel.h"
@@ -424,6 +425,32 @@ private Q_SLOTS:
         w.setModelBundle(plain);
         QCOMPARE(w.activeModelText(), QStringLiteral("Model: uncalibrated (not calibrated)"));
         QCOMPARE(w.reviewPanel()->acceptAllRule(), AcceptRule::EditSafe); // no sets to check against
+    }
+
+    // A problem met while opening the dataset (here a broken TASK.json) stays in the status line
+    // after the dataset's summary and the first steps, instead of being overwritten by them; a
+    // long message is cut at the window's edge rather than widening the window.
+    void problemsOpeningADatasetStayInTheStatusLine()
+    {
+        const QString ds = freshSample(QStringLiteral("a-dataset-whose-folder-name-is-long-enough-to-make-any-message-naming-it-wider-than-a-window-"
+                                                      "on-a-small-screen"));
+        QVERIFY(!ds.isEmpty());
+        test::writeFile(QDir(ds).filePath(QStringLiteral("TASK.json")), "{");
+        MainWindow w{QString()};
+        QString error;
+        QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
+        QVERIFY(!w.taskModel());
+        QString status = statusOf(w);
+        QVERIFY2(status.contains(QStringLiteral(" demonstrations, ")) && status.contains(QStringLiteral("TASK.json")), qPrintable(status));
+        QVERIFY(w.selectFirstStream());
+        w.showFirstSteps();
+        status = statusOf(w);
+        QVERIFY2(status.startsWith(QStringLiteral("Space plays")) && status.contains(QStringLiteral("TASK.json")), qPrintable(status));
+        QVERIFY(w.statusBar()->fontMetrics().horizontalAdvance(status) > 1200);
+        QVERIFY2(w.minimumSizeHint().width() < 1200, qPrintable(QString::number(w.minimumSizeHint().width())));
+        // A dataset that opens cleanly leaves no problem behind.
+        QVERIFY(w.openDataset(freshSample(QStringLiteral("clean")), &error, true));
+        QVERIFY2(!statusOf(w).contains(QStringLiteral("TASK.json")), qPrintable(statusOf(w)));
     }
 
     // A job just started is the one the jobs panel shows.

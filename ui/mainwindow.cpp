@@ -147,6 +147,9 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     side->tabBar()->setUsesScrollButtons(true); // long tab names (de) must not widen the panel
     setCentralWidget(main);
     m_status = new QLabel;
+    // A long message is cut at the window's edge instead of widening the window past the screen.
+    m_status->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+    m_status->setMinimumWidth(1);
     statusBar()->addWidget(m_status, 1);
 
     m_autosave = new QTimer(this);
@@ -331,16 +334,24 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
     m_timeline->setLength(0);
     m_inspector->setModel(nullptr);
     m_inspector->setSummary(QString());
+    // What went wrong while opening (a prediction that does not fit, a broken TASK.json) stays in
+    // the status line after the dataset's summary rather than under it.
+    QStringList problems;
+    const QMetaObject::Connection collect = connect(m_session, &WorkbenchSession::problem, this, [&problems](const QString &m) { problems << m; });
     m_session->openDataset(std::move(*opened), m_settings.modelBundle); // nothing of the old one is shown now
+    disconnect(collect);
     const Dataset &ds = m_session->dataset();
     m_model->setDataset(ds);
     // The dataset's own task model, once nothing of the old dataset is selected any more.
-    if (QFileInfo::exists(QDir(ds.root).filePath(QStringLiteral("TASK.json"))))
-        setTaskModel(QDir(ds.root).filePath(QStringLiteral("TASK.json")), nullptr, true);
+    if (QString taskProblem; QFileInfo::exists(QDir(ds.root).filePath(QStringLiteral("TASK.json"))) &&
+                             !setTaskModel(QDir(ds.root).filePath(QStringLiteral("TASK.json")), &taskProblem, true))
+        problems << taskProblem;
     m_tree->expandToDepth(1);
     m_tree->resizeColumnToContents(DatasetTreeModel::FramesColumn);
     setWindowTitle(tr("%1[*] - XTAS Workbench").arg(QDir::toNativeSeparators(ds.root)));
-    m_status->setText(tr("%1 demonstrations, %2 streams, %3 classes").arg(ds.demonstrations.size()).arg(ds.streamCount()).arg(ds.vocabulary.size()));
+    const QString summary = tr("%1 demonstrations, %2 streams, %3 classes").arg(ds.demonstrations.size()).arg(ds.streamCount()).arg(ds.vocabulary.size());
+    m_openProblem = problems.value(0);
+    m_status->setText(withOpenProblem(summary));
     m_details->clear();
     m_timeline->setVocabulary(ds.vocabulary);
     m_timeline->setMessage(tr("Select a stream in the dataset browser."));
@@ -360,6 +371,11 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
         rebuildRecentMenu();
     }
     return true;
+}
+
+QString MainWindow::withOpenProblem(const QString &message) const
+{
+    return m_openProblem.isEmpty() ? message : tr("%1. %2").arg(message, m_openProblem);
 }
 
 bool MainWindow::loadPredictions(const QString &folder, QString *error, bool quiet)

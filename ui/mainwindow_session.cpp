@@ -38,7 +38,7 @@ bool MainWindow::restoreSession()
         seek(frame);
         m_timeline->setView(first, framesPerPixel); // after the seek, which may scroll to the playhead
     }
-    m_status->setText(tr("Reopened %1 where you left it").arg(QDir::toNativeSeparators(m_session->dataset().root)));
+    m_status->setText(withOpenProblem(tr("Reopened %1 where you left it").arg(QDir::toNativeSeparators(m_session->dataset().root))));
     return true;
 }
 
@@ -50,8 +50,8 @@ bool MainWindow::selectFirstStream()
 
 void MainWindow::showFirstSteps()
 {
-    m_status->setText(tr("Space plays, S splits at the playhead, a digit relabels, Ctrl+S saves; every stream is in the "
-                         "browser on the left."));
+    m_status->setText(withOpenProblem(tr("Space plays, S splits at the playhead, a digit relabels, Ctrl+S saves; every stream is in the "
+                                         "browser on the left.")));
 }
 
 void MainWindow::rebuildRecentMenu()
