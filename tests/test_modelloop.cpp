@@ -9,6 +9,7 @@
 #include "jobs/threadjob.h"
 #include "jobspanel.h"
 #include "mainwindow.h"
+#include "ml/modelbundle.h"
 #include "reviewpanel.h"
 #include "scriptedserver.h"
 #include "settingsdialog.h"
@@ -391,9 +392,13 @@ private Q_SLOTS:
         const QString out = m_dir.filePath(QStringLiteral("ft"));
         dialog.outputEdit()->setText(out);
         QCOMPARE(dialog.validate(), QString());
-        const QStringList args = dialog.arguments();
+        QStringList args = dialog.arguments();
         QVERIFY(args.contains(QStringLiteral("--init")) && args.contains(w->modelBundle()));
         QCOMPARE(args.mid(args.indexOf(QStringLiteral("--epochs")), 2), (QStringList{QStringLiteral("--epochs"), QStringLiteral("2")}));
+        QVERIFY(!args.contains(QStringLiteral("--dropout-masks"))); // by default as the source drew them
+        dialog.dropoutMasksBox()->setCurrentIndex(dialog.dropoutMasksBox()->findData(QStringLiteral("fast")));
+        args = dialog.arguments();
+        QCOMPARE(args.mid(args.indexOf(QStringLiteral("--dropout-masks")), 2), (QStringList{QStringLiteral("--dropout-masks"), QStringLiteral("fast")}));
         m_answer = QMessageBox::Yes; // "use the new bundle?"
         Job *job = w->startTraining(args, out);
         const auto loop = xtas::test::measureResponsiveness([job] { return job->isFinished(); }, 180000);
@@ -402,6 +407,9 @@ private Q_SLOTS:
         QApplication::processEvents(); // the "use it?" question comes right after the job
         QCOMPARE(int(qobject_cast<TrainJob *>(job)->history().size()), 2);
         QCOMPARE(w->modelBundle(), out);
+        auto trained = ModelBundle::read(out);
+        QVERIFY2(trained.ok(), qPrintable(trained.error()));
+        QCOMPARE(trained->config.dropoutMasks, QStringLiteral("fast"));
         w->jobsPanel()->select(job);
         QCOMPARE(w->jobsPanel()->curves()->pointCount(), 2);
         QVERIFY(w->jobsPanel()->logView()->toPlainText().contains(QStringLiteral("epoch 2/2")));

@@ -244,6 +244,30 @@
         <source>Calibrating on the training split would make the prediction sets too small; choose another split.</source>
         <translation>Eine Kalibrierung auf der Trainings-Teilmenge machte die Vorhersagemengen zu klein; wählen Sie eine andere Teilmenge.</translation>
     </message>
+    <message>
+        <source>torch (default)</source>
+        <translation>torch (Standard)</translation>
+    </message>
+    <message>
+        <source>as the source bundle</source>
+        <translation>wie das Quellpaket</translation>
+    </message>
+    <message>
+        <source>torch</source>
+        <translation>torch</translation>
+    </message>
+    <message>
+        <source>fast (cheaper on CPU)</source>
+        <translation>fast (günstiger auf der CPU)</translation>
+    </message>
+    <message>
+        <source>How training draws its dropout masks: torch&apos;s, or fast 16-bit draws that make training on a CPU faster (README, Benchmarks)</source>
+        <translation>Wie das Training seine Dropout-Masken zieht: die von torch oder schnelle 16-Bit-Ziehungen, die das Training auf einer CPU beschleunigen (README, Benchmarks)</translation>
+    </message>
+    <message>
+        <source>Dropout masks</source>
+        <translation>Dropout-Masken</translation>
+    </message>
 </context>
 <context>
     <name>xtas::InspectorPanel</name>
@@ -1401,6 +1425,22 @@ Sie gehören zu diesem Datensatz. Abbrechen? (Ein abgebrochenes Training behält
     <message>
         <source>Mark Stream Do&amp;ne</source>
         <translation>Stream als &amp;fertig markieren</translation>
+    </message>
+    <message>
+        <source>%1. %2</source>
+        <translation>%1. %2</translation>
+    </message>
+    <message>
+        <source>Live model: %1</source>
+        <translation>Live-Modell: %1</translation>
+    </message>
+    <message>
+        <source>Live model: %1 (not calibrated)</source>
+        <translation>Live-Modell: %1 (nicht kalibriert)</translation>
+    </message>
+    <message>
+        <source>%1 runs Live (it is causal); %2 is the model for everything else</source>
+        <translation>%1 läuft im Live-Modus (es ist kausal); %2 ist das Modell für alles andere</translation>
     </message>
 </context>
 <context>

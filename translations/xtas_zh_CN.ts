@@ -244,6 +244,30 @@
         <source>Calibrating on the training split would make the prediction sets too small; choose another split.</source>
         <translation>在训练子集上校准会使预测集过小;请选择其他子集。</translation>
     </message>
+    <message>
+        <source>torch (default)</source>
+        <translation>torch（默认）</translation>
+    </message>
+    <message>
+        <source>as the source bundle</source>
+        <translation>与源模型包相同</translation>
+    </message>
+    <message>
+        <source>torch</source>
+        <translation>torch</translation>
+    </message>
+    <message>
+        <source>fast (cheaper on CPU)</source>
+        <translation>fast（在 CPU 上更省）</translation>
+    </message>
+    <message>
+        <source>How training draws its dropout masks: torch&apos;s, or fast 16-bit draws that make training on a CPU faster (README, Benchmarks)</source>
+        <translation>训练如何抽取 dropout 掩码：torch 的方式，或更快的 16 位抽取，可加快 CPU 上的训练（README，Benchmarks）</translation>
+    </message>
+    <message>
+        <source>Dropout masks</source>
+        <translation>Dropout 掩码</translation>
+    </message>
 </context>
 <context>
     <name>xtas::InspectorPanel</name>
@@ -1394,6 +1418,22 @@ They belong to this dataset. Cancel them? (A cancelled training run keeps its la
     <message>
         <source>Mark Stream Do&amp;ne</source>
         <translation>将流标记为完成(&amp;N)</translation>
+    </message>
+    <message>
+        <source>%1. %2</source>
+        <translation>%1。%2</translation>
+    </message>
+    <message>
+        <source>Live model: %1</source>
+        <translation>实时模型：%1</translation>
+    </message>
+    <message>
+        <source>Live model: %1 (not calibrated)</source>
+        <translation>实时模型：%1（未校准）</translation>
+    </message>
+    <message>
+        <source>%1 runs Live (it is causal); %2 is the model for everything else</source>
+        <translation>%1 用于实时模式（它是因果模型）；其余一切使用 %2</translation>
     </message>
 </context>
 <context>

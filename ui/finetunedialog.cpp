@@ -20,7 +20,8 @@ namespace xtas {
 
 FineTuneDialog::FineTuneDialog(const Dataset &dataset, const QString &sourceBundle, int threads, QWidget *parent)
     : QDialog(parent), m_root(dataset.root), m_splits(dataset.splitNames()), m_threads(threads), m_source(new QLineEdit(sourceBundle)),
-      m_domain(new QComboBox), m_split(new QComboBox), m_val(new QComboBox), m_cal(new QComboBox), m_epochs(new QSpinBox), m_seed(new QSpinBox), m_output(new QLineEdit)
+      m_domain(new QComboBox), m_split(new QComboBox), m_val(new QComboBox), m_cal(new QComboBox), m_epochs(new QSpinBox), m_seed(new QSpinBox), m_masks(new QComboBox),
+      m_output(new QLineEdit)
 {
     setWindowTitle(tr("Fine-tune a Model"));
     m_source->setPlaceholderText(tr("(none: train from scratch)"));
@@ -67,6 +68,12 @@ FineTuneDialog::FineTuneDialog(const Dataset &dataset, const QString &sourceBund
     m_epochs->setValue(sourceBundle.isEmpty() ? 100 : 30);
     m_seed->setRange(0, 2147483647);
     m_seed->setValue(42);
+    // Left to xtas train by default: a fine-tuning run draws them as its source did.
+    m_masks->addItem(sourceBundle.isEmpty() ? tr("torch (default)") : tr("as the source bundle"), QString());
+    m_masks->addItem(tr("torch"), QStringLiteral("torch"));
+    m_masks->addItem(tr("fast (cheaper on CPU)"), QStringLiteral("fast"));
+    m_masks->setToolTip(tr("How training draws its dropout masks: torch's, or fast 16-bit draws that make training on a CPU "
+                           "faster (README, Benchmarks)"));
     // "hand-ft-20261217-0930" fine-tuned again is "hand-ft-<now>", not "hand-ft-...-ft-<now>".
     QString stem = sourceBundle.isEmpty() ? QStringLiteral("model") : QFileInfo(sourceBundle).fileName();
     stem.remove(QRegularExpression(QStringLiteral("(-ft-\\d{8}-\\d{4})+$")));
@@ -79,6 +86,7 @@ FineTuneDialog::FineTuneDialog(const Dataset &dataset, const QString &sourceBund
     form->addRow(tr("Calibrate on"), m_cal);
     form->addRow(tr("Epochs"), m_epochs);
     form->addRow(tr("Seed"), m_seed);
+    form->addRow(tr("Dropout masks"), m_masks);
     form->addRow(tr("Output bundle"), m_output);
     auto *buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
     buttons->button(QDialogButtonBox::Ok)->setText(tr("Start"));
@@ -124,6 +132,8 @@ QStringList FineTuneDialog::arguments() const
     if (!m_source->text().trimmed().isEmpty())
         args << QStringLiteral("--init") << m_source->text().trimmed();
     args << QStringLiteral("--epochs") << QString::number(m_epochs->value()) << QStringLiteral("--seed") << QString::number(m_seed->value());
+    if (const QString masks = m_masks->currentData().toString(); !masks.isEmpty())
+        args << QStringLiteral("--dropout-masks") << masks;
     if (m_threads > 0)
         args << QStringLiteral("--threads") << QString::number(m_threads);
     args << QStringLiteral("--out") << outputBundle();

@@ -1,6 +1,7 @@
 #pragma once
 // FineTuneDialog: the options of a fine-tuning run (source bundle, domain and split, validation
-// split, epochs, seed, output folder, the split to calibrate the result on), turned into the
+// split, epochs, seed, how dropout masks are drawn, output folder, the split to calibrate the
+// result on), turned into the
 // arguments of `xtas train` and of the `xtas calibrate` that follows it.
 
 #include "data/dataset.h"
@@ -31,6 +32,7 @@ public:
     QComboBox *calibrationBox() const { return m_cal; }
     QSpinBox *epochsBox() const { return m_epochs; }
     QSpinBox *seedBox() const { return m_seed; }
+    QComboBox *dropoutMasksBox() const { return m_masks; }
     QLineEdit *outputEdit() const { return m_output; }
 
 private:
@@ -44,6 +46,7 @@ private:
     QComboBox *m_cal;
     QSpinBox *m_epochs;
     QSpinBox *m_seed;
+    QComboBox *m_masks;
     QLineEdit *m_output;
 };
 
