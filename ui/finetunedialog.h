@@ -1,8 +1,7 @@
 #pragma once
 // FineTuneDialog: the options of a fine-tuning run (source bundle, domain and split, validation
 // split, epochs, seed, how dropout masks are drawn, output folder, the split to calibrate the
-// result on), turned into the
-// arguments of `xtas train` and of the `xtas calibrate` that follows it.
+// result on), turned into the arguments of `xtas train` and of the `xtas calibrate` that follows it.
 
 #include "data/dataset.h"
 
