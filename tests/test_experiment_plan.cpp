@@ -286,7 +286,7 @@ private Q_SLOTS:
         QVERIFY(shaOf(QStringLiteral("hand_only_s1")) != first);
         r = runXtas(QStringList(once) << QStringLiteral("--collect") << dir);
         QCOMPARE(r.code, 1);
-        QVERIFY2(r.err.contains(QLatin1String("human_to_robot_s1 (run 2: ")) && r.err.contains(QLatin1String("whose weights have changed since")),
+        QVERIFY2(r.err.contains(QLatin1String("human_to_robot_s1 (run 2: ")) && r.err.contains(QLatin1String("which has been trained again since")),
                  qPrintable(r.err));
         r = runIndexIn(dir, once, 2);
         QVERIFY2(r.code == 0 && r.err.contains(QLatin1String("Human-to-Robot, seed 1: training ->")) && !r.err.contains(QLatin1String("reusing")),
@@ -520,7 +520,7 @@ private Q_SLOTS:
         const QString cpu = path(QStringLiteral("dev/cpu"));
         r = runXtas(QStringList(train) << QStringLiteral("--out") << cpu << QStringLiteral("--device") << QStringLiteral("cpu"));
         QVERIFY2(r.code == 0, qPrintable(r.err));
-        QVERIFY2(r.err.contains(QLatin1String("threads on cpu")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QLatin1String("1 thread on cpu")), qPrintable(r.err));
         r = runXtas({QStringLiteral("eval"), QStringLiteral("--model"), cpu, QStringLiteral("--data"), m_data, QStringLiteral("--split"),
                      QStringLiteral("robot_test"), QStringLiteral("--device"), QStringLiteral("cpu")});
         QVERIFY2(r.code == 0, qPrintable(r.err));

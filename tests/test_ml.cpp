@@ -469,7 +469,9 @@ private Q_SLOTS:
         QVERIFY2(tuned.ok(), qPrintable(tuned.error()));
         QCOMPARE(tuned->init, src->folder);
         QCOMPARE(tuned->initSha256, src->sha256(QStringLiteral("model.pt"))); // the weights it started from
-        QCOMPARE(ModelBundle::read(ft.outDir)->initSha256, tuned->initSha256);
+        auto reread = ModelBundle::read(ft.outDir);
+        QVERIFY2(reread.ok(), qPrintable(reread.error()));
+        QCOMPARE(reread->initSha256, tuned->initSha256);
         QVERIFY(read->initSha256.isEmpty() && !read->toJson().contains(QStringLiteral("init_sha256")));
         QCOMPARE(tuned->config.arch, QStringLiteral("mstcn"));
         QVERIFY(tuned->history[0].trainLoss < src->history[0].trainLoss);
@@ -600,6 +602,7 @@ private Q_SLOTS:
     {
         // A kill between writing model.pt and model.json leaves epoch-2 weights beside an epoch-1
         // model.json: resuming would silently train epoch 2 again on them. The checksum says so.
+        // Resuming with another --init is refused too.
         QTemporaryDir dir;
         const TrainingSet train = smallSet(2, 4);
         TrainOptions o;
@@ -616,6 +619,17 @@ private Q_SLOTS:
         }, &cancel);
         QVERIFY(!r.ok());
         QVERIFY(!epochOneJson.isEmpty());
+        // Resuming from another source than the interrupted run started from is refused (its model.json would pair them).
+        TrainOptions source = o;
+        source.outDir = dir.filePath(QStringLiteral("source"));
+        source.recipe.epochs = 1;
+        QVERIFY(trainModel(train, nullptr, fiveClasses(), source).ok());
+        TrainOptions otherSource = o;
+        otherSource.resume = true;
+        otherSource.initBundle = source.outDir;
+        auto mixed = trainModel(train, nullptr, fiveClasses(), otherSource);
+        QVERIFY(!mixed.ok());
+        QVERIFY2(mixed.error().contains(QStringLiteral("the interrupted run started from random weights, not from")), qPrintable(mixed.error()));
         test::writeFile(o.outDir + QStringLiteral("/model.json"), epochOneJson); // as if killed before model.json was replaced
         o.resume = true;
         auto resumed = trainModel(train, nullptr, fiveClasses(), o);

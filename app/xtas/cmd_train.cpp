@@ -2,6 +2,7 @@
 #include "ml/device.h"
 #include "commands.h"
 
+#include "common/counted.h"
 #include "data/dataset.h"
 #include "jobs/trainprogress.h"
 #include "ml/trainer.h"
@@ -127,10 +128,12 @@ int runTrain(const QStringList &args)
 
     const int usedThreads = setTorchThreads(threads);
     installInterruptHandler();
-    err() << QStringLiteral("xtas train: %1 on %2 (%3 streams, %4 frames), %5 epochs, seed %6, %7 threads on %9 -> %8\n")
+    err() << QStringLiteral("xtas train: %1 on %2 (%3, %4 frames), %5, seed %6, %7 on %9 -> %8\n")
                  .arg((train.initBundle.isEmpty() ? arch : QStringLiteral("fine-tuning %1").arg(train.initBundle)) +
                           (train.causal ? QStringLiteral(" (causal)") : QString()), trainSplit)
-                 .arg(trainSet->names.size()).arg(trainSet->frames()).arg(train.recipe.epochs).arg(seed).arg(usedThreads).arg(train.outDir).arg(computeDevice());
+                 .arg(counted(trainSet->names.size(), QStringLiteral("stream"))).arg(trainSet->frames())
+                 .arg(counted(train.recipe.epochs, QStringLiteral("epoch"))).arg(seed).arg(counted(usedThreads, QStringLiteral("thread")))
+                 .arg(train.outDir).arg(computeDevice());
     err().flush();
     QElapsedTimer timer;
     timer.start();

@@ -1,5 +1,7 @@
 #include "experiments/trainedbundle.h"
 
+#include "common/counted.h"
+
 #include "ml/segmenter.h"
 #include "ml/splitinference.h"
 
@@ -17,17 +19,17 @@ bool sameArchitecture(const ModelConfig &a, const ModelConfig &b)
            a.featureMaps == b.featureMaps && a.dropout == b.dropout && a.channelMasking == b.channelMasking && a.featureDim == b.featureDim;
 }
 
-// Empty while a fine-tuned bundle's source still holds the weights it started from (or the bundle
-// recorded none: trained from scratch, or before the checksum was kept), else what changed.
+// Empty unless a fine-tuned bundle's source holds other weights now than those it started from.
+// Nothing to compare is no problem: trained from scratch, a checksum never recorded, or a source
+// no longer where it was (an experiment folder moved or copied elsewhere keeps its old paths).
 QString sourceProblem(const ModelBundle &b)
 {
     if (b.init.isEmpty() || b.initSha256.isEmpty())
         return QString();
     auto source = ModelBundle::read(b.init);
-    if (source && source->sha256(QStringLiteral("model.pt")) == b.initSha256)
+    if (!source || source->sha256(QStringLiteral("model.pt")) == b.initSha256)
         return QString();
-    return QStringLiteral("fine-tuned from %1, whose weights have changed since (%2)")
-        .arg(b.init, source ? QStringLiteral("trained again") : source.error());
+    return QStringLiteral("fine-tuned from %1, which has been trained again since").arg(b.init);
 }
 
 } // namespace
@@ -92,7 +94,8 @@ Expected<SegmentationScores> scoreBundle(const QString &bundle, const Dataset &d
 QString bundleState(const QString &folder)
 {
     auto b = ModelBundle::read(folder);
-    return b ? QStringLiteral("bundle %1 after %2 of %3 epochs").arg(b->state).arg(b->history.size()).arg(b->recipe.epochs) : QStringLiteral("no bundle");
+    return b ? QStringLiteral("bundle %1 after %2 of %3").arg(b->state).arg(b->history.size()).arg(counted(b->recipe.epochs, QStringLiteral("epoch")))
+             : QStringLiteral("no bundle");
 }
 
 QString weightsProblem(const QString &folder, const std::optional<QString> &sha)

@@ -203,6 +203,10 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
         if (previous->config.toJson() != bundle.config.toJson() || previous->recipe.seed != options.recipe.seed ||
             previous->recipe.epochs != options.recipe.epochs)
             return makeError(QStringLiteral("%1: the interrupted run used another configuration, seed or epoch count").arg(previous->jsonPath()));
+        if (QFileInfo(previous->init).absoluteFilePath() != QFileInfo(bundle.init).absoluteFilePath() || previous->init.isEmpty() != bundle.init.isEmpty())
+            return makeError(QStringLiteral("%1: the interrupted run started from %2, not from %3")
+                                 .arg(previous->jsonPath(), previous->init.isEmpty() ? QStringLiteral("random weights") : previous->init,
+                                      bundle.init.isEmpty() ? QStringLiteral("random weights") : bundle.init));
         // The checksums in model.json tell whether the weights and the optimizer state on disk are
         // the epoch it describes (a kill between writing them leaves them apart).
         if (auto ok = ml::loadWeights(*net, previous->modelPath(), previous->sha256(QStringLiteral("model.pt"))); !ok)
