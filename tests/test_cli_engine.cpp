@@ -386,7 +386,7 @@ private Q_SLOTS:
                                                     QStringLiteral("--transfer"), out, QStringLiteral("--seeds"), QStringLiteral("1"),
                                                     QStringLiteral("--out"), m_dir.filePath(QStringLiteral("istudy-") + other.join(QString()))} + other);
             QCOMPARE(refused.code, 1);
-            QVERIFY2(refused.err.contains(QStringLiteral("was trained for 1 epoch with torch dropout masks, this experiment trains for")), qPrintable(refused.err));
+            QVERIFY2(refused.err.contains(QStringLiteral("was trained as mstcnpp for 1 epoch with torch dropout masks and batch 1, this experiment trains mstcnpp for")), qPrintable(refused.err));
         }
     }
 };

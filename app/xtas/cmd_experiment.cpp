@@ -510,8 +510,8 @@ int runIntention(const QStringList &args)
     parser.addOption({QStringLiteral("data"), QStringLiteral("Dataset folder."), QStringLiteral("DS")});
     parser.addOption({QStringLiteral("seeds"), QStringLiteral("Comma-separated seeds (42,123,456)."), QStringLiteral("LIST")});
     parser.addOption({QStringLiteral("epochs"), QStringLiteral("Epochs of every run (100)."), QStringLiteral("N")});
-    parser.addOption({QStringLiteral("transfer"), QStringLiteral("Output folder of xtas experiment transfer (offline bundles, trained\n"
-                                                                 "for the same --epochs with the same --dropout-masks)."), QStringLiteral("DIR")});
+    parser.addOption({QStringLiteral("transfer"), QStringLiteral("Output folder of xtas experiment transfer (offline bundles: MS-TCN++,\n"
+                                                                 "the same --epochs and --dropout-masks, batch 1)."), QStringLiteral("DIR")});
     parser.addOption(dropoutMasksOption(QStringLiteral("the TCN layers (fine-tuning too)")));
     parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("out"), QStringLiteral("Output folder."), QStringLiteral("DIR")});

@@ -116,6 +116,22 @@ QString bundlePath(const IntentionOptions &options, Kind k, std::uint64_t seed)
     return QDir(options.outDir).filePath(QStringLiteral("bundles/%1").arg(runName(k, seed)));
 }
 
+// Empty when the transfer study's offline bundle was trained as this experiment's runs are (MS-TCN++,
+// as many epochs, the same dropout masks, one video per step), so the price of going online compares
+// like with like; else why not.
+QString offlineMismatch(const ModelBundle &b, const IntentionOptions &options)
+{
+    const int batch = TrainRecipe().batchSize;
+    if (b.config.arch == QLatin1String("mstcnpp") && b.recipe.epochs == options.epochs && b.config.dropoutMasks == options.dropoutMasks &&
+        b.recipe.batchSize == batch)
+        return QString();
+    return QStringLiteral("%1 was trained as %2 for %3 with %4 dropout masks and batch %5, this experiment trains mstcnpp for %6 with %7 "
+                          "ones and batch %8: run the transfer study with the same --arch, --epochs, --dropout-masks and --batch, or leave "
+                          "out --transfer")
+        .arg(b.folder, b.config.arch, counted(b.recipe.epochs, QStringLiteral("epoch")), b.config.dropoutMasks).arg(b.recipe.batchSize)
+        .arg(counted(options.epochs, QStringLiteral("epoch")), options.dropoutMasks).arg(batch);
+}
+
 // The offline Human-to-Robot model: from the transfer study or trained here.
 QString offlineBundle(const IntentionOptions &options, std::uint64_t seed)
 {
@@ -259,19 +275,15 @@ Expected<void> runIntentionRun(const IntentionOptions &options, int index, const
                                  .arg(what, info(k.init).name).arg(seed).arg(runName(k.init, seed)).arg(needed).arg(init, problem));
         }
     const QString offline = offlineBundle(options, seed);
-    if (k.kind == Kind::Causal && !options.transferDir.isEmpty()) {
+    // Refused before any training, in every run: the offline bundle of another recipe (one not
+    // there yet is waited for by the causal run below).
+    if (!options.transferDir.isEmpty())
+        if (auto b = ModelBundle::read(offline))
+            if (const QString why = offlineMismatch(*b, options); !why.isEmpty())
+                return makeError(why);
+    if (k.kind == Kind::Causal && !options.transferDir.isEmpty())
         if (const QString problem = weightsProblem(offline); !problem.isEmpty())
             return makeError(QStringLiteral("%1: no finished Human-to-Robot bundle of seed %2 in the transfer folder (%3)").arg(offline).arg(seed).arg(problem));
-        // The price of going online compares like with like: the offline model trained as long, with the same masks.
-        auto b = ModelBundle::read(offline);
-        if (!b)
-            return Error{b.error()};
-        if (b->recipe.epochs != options.epochs || b->config.dropoutMasks != options.dropoutMasks)
-            return makeError(QStringLiteral("%1 was trained for %2 with %3 dropout masks, this experiment trains for %4 with %5 ones: run the "
-                                            "transfer study with the same --epochs and --dropout-masks, or leave out --transfer")
-                                 .arg(offline, counted(b->recipe.epochs, QStringLiteral("epoch")), b->config.dropoutMasks,
-                                      counted(options.epochs, QStringLiteral("epoch")), options.dropoutMasks));
-    }
 
     const QString masks = options.dropoutMasks != ModelConfig().dropoutMasks ? QStringLiteral(" --dropout-masks ") + options.dropoutMasks : QString();
     QStringList commands{QStringLiteral("xtas train --data %1 --domain %2 --split train --val val%3 --epochs %4 --seed %5%6 --out %7")
