@@ -16,6 +16,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QLabel>
+#include <QLineEdit>
 #include <QSignalSpy>
 #include <QStandardItemModel>
 #include <QStandardPaths>
@@ -188,6 +189,11 @@ private Q_SLOTS:
         QVERIFY(dialog.calibrationArguments().isEmpty());
         dialog.valBox()->setCurrentIndex(dialog.valBox()->findData(QStringLiteral("robot_train")));
         QVERIFY(dialog.validate().contains(QStringLiteral("validation split is the training split")));
+        // The default dropout masks say what xtas train will do: the source's, or torch's without one.
+        QCOMPARE(dialog.dropoutMasksBox()->itemText(0), QStringLiteral("as the source bundle"));
+        dialog.sourceEdit()->clear();
+        QCOMPARE(dialog.dropoutMasksBox()->itemText(0), QStringLiteral("torch (default)"));
+        QVERIFY(!dialog.arguments().contains(QStringLiteral("--dropout-masks")));
 
         // After training succeeds the calibration runs on the new bundle, then inference is offered.
         // The "xtas" here records its arguments, so the test needs no real training.

@@ -427,9 +427,9 @@ private Q_SLOTS:
         QCOMPARE(w.reviewPanel()->acceptAllRule(), AcceptRule::EditSafe); // no sets to check against
     }
 
-    // A problem met while opening the dataset (here a broken TASK.json) stays in the status line
-    // after the dataset's summary and the first steps, instead of being overwritten by them; a
-    // long message is cut at the window's edge rather than widening the window.
+    // A problem met while opening the dataset (here a broken TASK.json) leads the status line's
+    // summary and first steps instead of being overwritten by them; a long message is cut at the
+    // window's edge rather than widening the window.
     void problemsOpeningADatasetStayInTheStatusLine()
     {
         const QString ds = freshSample(QStringLiteral("a-dataset-whose-folder-name-is-long-enough-to-make-any-message-naming-it-wider-than-a-window-"
@@ -441,11 +441,12 @@ private Q_SLOTS:
         QVERIFY2(w.openDataset(ds, &error, true), qPrintable(error));
         QVERIFY(!w.taskModel());
         QString status = statusOf(w);
-        QVERIFY2(status.contains(QStringLiteral(" demonstrations, ")) && status.contains(QStringLiteral("TASK.json")), qPrintable(status));
+        QVERIFY2(status.contains(QStringLiteral("TASK.json: ")) && status.contains(QStringLiteral(" demonstrations, ")), qPrintable(status));
+        QVERIFY2(status.indexOf(QStringLiteral("TASK.json")) < status.indexOf(QStringLiteral(" demonstrations, ")), qPrintable(status)); // seen first
         QVERIFY(w.selectFirstStream());
         w.showFirstSteps();
         status = statusOf(w);
-        QVERIFY2(status.startsWith(QStringLiteral("Space plays")) && status.contains(QStringLiteral("TASK.json")), qPrintable(status));
+        QVERIFY2(status.contains(QStringLiteral("TASK.json: ")) && status.endsWith(QStringLiteral("browser on the left.")), qPrintable(status));
         QVERIFY(w.statusBar()->fontMetrics().horizontalAdvance(status) > 1200);
         QVERIFY2(w.minimumSizeHint().width() < 1200, qPrintable(QString::number(w.minimumSizeHint().width())));
         // A dataset that opens cleanly leaves no problem behind.

@@ -1427,10 +1427,6 @@ Sie gehören zu diesem Datensatz. Abbrechen? (Ein abgebrochenes Training behält
         <translation>Stream als &amp;fertig markieren</translation>
     </message>
     <message>
-        <source>%1. %2</source>
-        <translation>%1. %2</translation>
-    </message>
-    <message>
         <source>Live model: %1</source>
         <translation>Live-Modell: %1</translation>
     </message>
@@ -1441,6 +1437,10 @@ Sie gehören zu diesem Datensatz. Abbrechen? (Ein abgebrochenes Training behält
     <message>
         <source>%1 runs Live (it is causal); %2 is the model for everything else</source>
         <translation>%1 läuft im Live-Modus (es ist kausal); %2 ist das Modell für alles andere</translation>
+    </message>
+    <message>
+        <source>%1 — %2</source>
+        <translation>%1 — %2</translation>
     </message>
 </context>
 <context>

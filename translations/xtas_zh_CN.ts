@@ -1420,10 +1420,6 @@ They belong to this dataset. Cancel them? (A cancelled training run keeps its la
         <translation>将流标记为完成(&amp;N)</translation>
     </message>
     <message>
-        <source>%1. %2</source>
-        <translation>%1。%2</translation>
-    </message>
-    <message>
         <source>Live model: %1</source>
         <translation>实时模型：%1</translation>
     </message>
@@ -1434,6 +1430,10 @@ They belong to this dataset. Cancel them? (A cancelled training run keeps its la
     <message>
         <source>%1 runs Live (it is causal); %2 is the model for everything else</source>
         <translation>%1 用于实时模式（它是因果模型）；其余一切使用 %2</translation>
+    </message>
+    <message>
+        <source>%1 — %2</source>
+        <translation>%1 — %2</translation>
     </message>
 </context>
 <context>

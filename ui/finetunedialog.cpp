@@ -68,8 +68,11 @@ FineTuneDialog::FineTuneDialog(const Dataset &dataset, const QString &sourceBund
     m_epochs->setValue(sourceBundle.isEmpty() ? 100 : 30);
     m_seed->setRange(0, 2147483647);
     m_seed->setValue(42);
-    // Left to xtas train by default: a fine-tuning run draws them as its source did.
-    m_masks->addItem(sourceBundle.isEmpty() ? tr("torch (default)") : tr("as the source bundle"), QString());
+    // Left to xtas train by default: a fine-tuning run draws them as its source did, else torch's.
+    m_masks->addItem(QString(), QString());
+    const auto nameDefault = [this] { m_masks->setItemText(0, m_source->text().trimmed().isEmpty() ? tr("torch (default)") : tr("as the source bundle")); };
+    connect(m_source, &QLineEdit::textChanged, this, nameDefault);
+    nameDefault();
     m_masks->addItem(tr("torch"), QStringLiteral("torch"));
     m_masks->addItem(tr("fast (cheaper on CPU)"), QStringLiteral("fast"));
     m_masks->setToolTip(tr("How training draws its dropout masks: torch's, or fast 16-bit draws that make training on a CPU "

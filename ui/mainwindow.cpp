@@ -375,7 +375,8 @@ bool MainWindow::openDataset(const QString &folder, QString *error, bool quiet)
 
 QString MainWindow::withOpenProblem(const QString &message) const
 {
-    return m_openProblem.isEmpty() ? message : tr("%1. %2").arg(message, m_openProblem);
+    // The problem first: a long line is cut at the window's edge.
+    return m_openProblem.isEmpty() ? message : tr("%1 — %2").arg(m_openProblem, message);
 }
 
 bool MainWindow::loadPredictions(const QString &folder, QString *error, bool quiet)

@@ -290,7 +290,7 @@ private:
     QComboBox *m_speed = nullptr;
     QLabel *m_position = nullptr;
     QLabel *m_status = nullptr;
-    QString m_openProblem; // the first problem met opening the dataset, kept in the status line's first messages
+    QString m_openProblem; // the first problem met opening the dataset, leading the status line's first messages
     QString withOpenProblem(const QString &message) const;
     QTimer *m_autosave = nullptr;
     QTimer *m_digitTimer = nullptr;
