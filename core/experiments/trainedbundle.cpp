@@ -1,7 +1,6 @@
 #include "experiments/trainedbundle.h"
 
 #include "common/counted.h"
-
 #include "ml/segmenter.h"
 #include "ml/splitinference.h"
 
@@ -44,16 +43,13 @@ Expected<void> ensureTrained(const TrainingSet &train, const TrainingSet *valida
     ModelConfig wanted = options.config;
     if (options.causal)
         wanted.causal = *options.causal;
-    const bool sameInit = existing && (existing->init.isEmpty() || options.initBundle.isEmpty()
-                                           ? existing->init.isEmpty() == options.initBundle.isEmpty()
-                                           : QFileInfo(existing->init).absoluteFilePath() == QFileInfo(options.initBundle).absoluteFilePath() &&
-                                                 sourceProblem(*existing).isEmpty());
+    const bool sameStart = existing && sameInit(existing->init, options.initBundle) && sourceProblem(*existing).isEmpty();
     // How the masks are drawn changes the run (not the network): what trainModel will use.
     QString masks = options.dropoutMasks.value_or(wanted.dropoutMasks);
     if (!options.dropoutMasks && !options.initBundle.isEmpty())
         if (auto source = ModelBundle::read(options.initBundle))
             masks = source->config.dropoutMasks;
-    const bool same = existing && sameInit && existing->recipe.epochs == options.recipe.epochs && existing->recipe.seed == options.recipe.seed &&
+    const bool same = sameStart && existing->recipe.epochs == options.recipe.epochs && existing->recipe.seed == options.recipe.seed &&
                       existing->config.causal == wanted.causal && existing->config.arch == wanted.arch &&
                       existing->config.dropoutMasks == masks &&
                       (!options.initBundle.isEmpty() || sameArchitecture(existing->config, wanted));

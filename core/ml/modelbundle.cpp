@@ -50,6 +50,13 @@ Expected<void> checkCalibration(const QJsonObject &c, int classes, const QString
 
 } // namespace
 
+bool sameInit(const QString &a, const QString &b)
+{
+    if (a.isEmpty() || b.isEmpty())
+        return a.isEmpty() == b.isEmpty();
+    return QFileInfo(a).absoluteFilePath() == QFileInfo(b).absoluteFilePath();
+}
+
 QString ModelBundle::modelPath() const { return QDir(folder).filePath(QStringLiteral("model.pt")); }
 QString ModelBundle::jsonPath() const { return QDir(folder).filePath(QStringLiteral("model.json")); }
 QString ModelBundle::optimizerPath() const { return QDir(folder).filePath(QStringLiteral("optimizer.pt")); }

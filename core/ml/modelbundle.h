@@ -34,6 +34,10 @@ struct EpochRecord {
 
 inline constexpr int kBundleSchemaVersion = 1;
 
+// Whether two `init` values name the same start: both none (random initialisation), or the same
+// folder however it is written (relative or absolute).
+bool sameInit(const QString &a, const QString &b);
+
 struct ModelBundle {
     QString folder;
     ModelConfig config;

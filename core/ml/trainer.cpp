@@ -203,7 +203,7 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
         if (previous->config.toJson() != bundle.config.toJson() || previous->recipe.seed != options.recipe.seed ||
             previous->recipe.epochs != options.recipe.epochs)
             return makeError(QStringLiteral("%1: the interrupted run used another configuration, seed or epoch count").arg(previous->jsonPath()));
-        if (QFileInfo(previous->init).absoluteFilePath() != QFileInfo(bundle.init).absoluteFilePath() || previous->init.isEmpty() != bundle.init.isEmpty())
+        if (!sameInit(previous->init, bundle.init))
             return makeError(QStringLiteral("%1: the interrupted run started from %2, not from %3")
                                  .arg(previous->jsonPath(), previous->init.isEmpty() ? QStringLiteral("random weights") : previous->init,
                                       bundle.init.isEmpty() ? QStringLiteral("random weights") : bundle.init));
