@@ -2,17 +2,28 @@
 // core/experiments/parallelplanrunner.h), without training: the scheduler alone (dependencies,
 // the limit of N, no launching after a failure), the runner with fake processes that report from
 // the event loop (lines prefixed with the run, a failure's tail, every running run finished before
-// it returns, cancel terminating the running ones), and the QProcess starter with /bin/sh.
+// it returns, cancel terminating the running ones), and the QProcess starter with /bin/sh; on Linux,
+// that a run dies with the xtas that started it (this binary run as that parent, then SIGKILLed).
 #include "experiments/parallelplanrunner.h"
 
 #include <QEventLoop>
+#include <QProcess>
+#include <QRegularExpression>
 #include <QTimer>
 #include <QtTest>
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <map>
 #include <set>
+
+#ifdef Q_OS_LINUX
+#include <cerrno>
+#include <poll.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 
 namespace {
 
@@ -325,7 +336,66 @@ private Q_SLOTS:
         QVERIFY2(log.filter(QStringLiteral("run 0 of 2 (a): stopped")).size() == 1, qPrintable(log.join(QLatin1Char('\n'))));
         QVERIFY2(log.filter(QStringLiteral("(b): started")).isEmpty(), qPrintable(log.join(QLatin1Char('\n'))));
     }
+
+    void runsDieWithTheirParent()
+    {
+#ifndef Q_OS_LINUX
+        QSKIP("the parent-death signal is Linux only");
+#else
+        // This binary as `xtas experiment`: its one run echoes its pid and sleeps. SIGKILL the parent
+        // (it cannot clean up); the run must end on its own. Without the guard the sleep outlives the
+        // test: poll() would wait for it and ctest's timeout fails the test.
+        QProcess parent;
+        parent.setProcessChannelMode(QProcess::ForwardedErrorChannel);
+        parent.start(QCoreApplication::applicationFilePath(), {QStringLiteral("--plan-parent")});
+        QVERIFY2(parent.waitForStarted(-1), qPrintable(parent.errorString()));
+        QByteArray out;
+        qint64 pid = 0;
+        while (pid == 0 && parent.waitForReadyRead(-1)) {
+            out += parent.readAll();
+            const auto match = QRegularExpression(QStringLiteral("\\[sleeper\\] pid (\\d+)\n")).match(QString::fromUtf8(out));
+            if (match.hasMatch())
+                pid = match.captured(1).toLongLong();
+        }
+        QVERIFY2(pid > 0, out.constData());
+        const int pidfd = int(syscall(SYS_pidfd_open, pid_t(pid), 0));
+        if (pidfd < 0 && errno == ENOSYS)
+            QSKIP("this kernel has no pidfd_open to wait on another process with");
+        QVERIFY2(pidfd >= 0, "the run must still be there while its parent lives");
+        parent.kill();
+        QVERIFY(parent.waitForFinished(-1));
+        pollfd wait{pidfd, POLLIN, 0};
+        QCOMPARE(poll(&wait, 1, -1), 1); // readable once the run has exited
+        close(pidfd);
+#endif
+    }
 };
 
-QTEST_GUILESS_MAIN(TestParallelPlanRunner)
+// `--plan-parent`: the parent of runsDieWithTheirParent, a plan of one run that never ends by itself.
+int runPlanParent(int argc, char **argv)
+{
+    QCoreApplication app(argc, argv);
+    xtas::ExperimentPlan plan;
+    plan.experiment = QStringLiteral("sleep");
+    plan.runs = {{QStringLiteral("sleeper"), QStringLiteral("sleeper"), {}}};
+    xtas::ParallelPlanOptions o;
+    o.log = [](const QString &line) {
+        std::fputs(qPrintable(line + QLatin1Char('\n')), stdout);
+        std::fflush(stdout);
+    };
+    o.start = xtas::processStarter(QStringLiteral("/bin/sh"), [](int) {
+        return QStringList{QStringLiteral("-c"), QStringLiteral("echo pid $$; exec sleep 100000")};
+    });
+    return xtas::runPlanInParallel(plan, o).ok() ? 0 : 1;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc > 1 && qstrcmp(argv[1], "--plan-parent") == 0)
+        return runPlanParent(argc, argv);
+    QCoreApplication app(argc, argv);
+    TestParallelPlanRunner test;
+    QTEST_SET_MAIN_SOURCE_PATH
+    return QTest::qExec(&test, argc, argv);
+}
 #include "test_parallel_plan_runner.moc"

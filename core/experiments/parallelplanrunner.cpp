@@ -7,6 +7,12 @@
 #include <algorithm>
 #include <deque>
 
+#ifdef Q_OS_LINUX
+#include <csignal>
+#include <sys/prctl.h>
+#include <unistd.h>
+#endif
+
 namespace xtas {
 
 PlanScheduler::PlanScheduler(const ExperimentPlan &plan, int jobs) : m_state(plan.runs.size(), State::Waiting), m_jobs(std::max(1, jobs))
@@ -190,6 +196,17 @@ public:
     {
         m_process.setProcessChannelMode(QProcess::MergedChannels);
         m_process.setProcessEnvironment(environment);
+#ifdef Q_OS_LINUX
+        // A run must not outlive the xtas that started it (a SIGKILL, an OOM kill): the kernel sends it
+        // SIGTERM, which it handles like Ctrl+C (its last finished epoch stays; the same command resumes).
+        // If the parent died before prctl, the child's parent is no longer it: stop at once.
+        const pid_t parent = getpid();
+        m_process.setChildProcessModifier([parent] {
+            prctl(PR_SET_PDEATHSIG, SIGTERM);
+            if (getppid() != parent)
+                raise(SIGTERM);
+        });
+#endif
         QObject::connect(&m_process, &QProcess::readyReadStandardOutput, &m_process, [this] { readLines(); });
         QObject::connect(&m_process, &QProcess::errorOccurred, &m_process, [this](QProcess::ProcessError error) {
             if (error == QProcess::FailedToStart)

@@ -89,7 +89,9 @@ struct ParallelPlanOptions {
 Expected<void> runPlanInParallel(const ExperimentPlan &plan, const ParallelPlanOptions &options);
 
 // The real starter: `program` with arguments(index), stdout and stderr merged and read line by
-// line; terminate() is SIGTERM, then SIGKILL after killAfterMs if it has not ended.
+// line; terminate() is SIGTERM, then SIGKILL after killAfterMs if it has not ended. On Linux a
+// run also gets SIGTERM when the thread that started it dies, however it dies (SIGKILL included),
+// so start runs from a thread that lives as long as the plan (the runner's own does).
 PlanRunStarter processStarter(const QString &program, std::function<QStringList(int index)> arguments,
                               const QProcessEnvironment &environment = QProcessEnvironment::systemEnvironment(), int killAfterMs = 30000);
 
