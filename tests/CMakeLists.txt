@@ -82,6 +82,8 @@ add_dependencies(test_jobs xtas)
 xtas_add_test(test_modelloop SOURCES test_modelloop.cpp LIBS xtas_ui)
 xtas_add_test(test_liveview SOURCES test_liveview.cpp LIBS xtas_ui)
 add_dependencies(test_liveview xtas)
+xtas_add_test(test_menu_actions SOURCES test_menu_actions.cpp LIBS xtas_ui)
+add_dependencies(test_menu_actions xtas)
 add_dependencies(test_modelloop xtas)
 # The translations: complete, in step with the sources, compiled (the .qm files come from app/).
 xtas_add_test(test_translations SOURCES test_translations.cpp LIBS xtas_ui)
