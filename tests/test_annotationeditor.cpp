@@ -199,11 +199,18 @@ private Q_SLOTS:
         QVERIFY(!refused.ok());
         QVERIFY2(refused.error().contains(QStringLiteral("unlabelled")), qPrintable(refused.error()));
         QVERIFY(!QFileInfo::exists(dir.filePath(QStringLiteral("partial.txt"))));
+        // A mistake confirmed in review is not part of a label file: the import keeps it.
+        AnnotationDocument withMistake = e.document();
+        const AnnotatedMistake confirmed{QStringLiteral("skipped_step"), QStringLiteral("attach_wheel"), 10, 20, QString(), QStringLiteral("rev"), QDateTime()};
+        withMistake.mistakes.push_back(confirmed);
+        QVERIFY(e.pushStep(withMistake, QStringLiteral("Confirm"), {}).ok());
         QVERIFY(e.importGroundTruth(txt).ok()); // one undo step restores the file's labels
         QCOMPARE(e.document().labels(), threeSegments().labels());
         QCOMPARE(e.document().segments[0].source, Provenance::Import);
+        QCOMPARE(e.document().mistakes, std::vector<AnnotatedMistake>{confirmed});
         e.undoStack()->undo();
         QCOMPARE(e.document().segments[2].label, kUnlabelled);
+        QCOMPARE(e.document().mistakes.size(), std::size_t(1));
         FrameLabels shorter(99, 1);
         QVERIFY(writeLabelFile(dir.filePath(QStringLiteral("short.txt")), shorter, m_vocab).ok());
         const Expected<void> wrong = e.importGroundTruth(dir.filePath(QStringLiteral("short.txt")));

@@ -207,6 +207,7 @@ Expected<void> AnnotationEditor::importGroundTruth(const QString &path)
         return makeError(doc.error());
     if (doc->frameCount != document().frameCount)
         return makeError(tr("%1: %2 frames, but stream %3 has %4").arg(path).arg(doc->frameCount).arg(stream()).arg(document().frameCount));
+    doc->mistakes = document().mistakes; // confirmed in review: a label file has none to replace them with
     return push(withStateOf(document(), std::move(*doc)), tr("Import %1").arg(path));
 }
 
