@@ -398,6 +398,32 @@ private Q_SLOTS:
         QVERIFY(!QFileInfo::exists(recoveryFile));
     }
 
+    void autosaveOfAStateChangeAloneIsOfferedBack()
+    {
+        // Marked done (no label changed), autosaved, then a crash: the autosave is work the saved
+        // file lacks and must be offered back, not deleted because the segments are the same.
+        const QString stream = QStringLiteral("robot_002_right");
+        const QString recoveryFile = RecoveryStore(m_recovery).pathFor(m_sample, stream);
+        m_prompt = ScriptedPrompt();
+        {
+            auto w = openWindow(stream);
+            QCOMPARE(w->currentEditor()->document().state, AnnotationState::InProgress);
+            w->action(QStringLiteral("markDone"))->trigger();
+            QCOMPARE(w->currentEditor()->document().state, AnnotationState::Done);
+            w->autosaveNow();
+            QVERIFY(QFileInfo::exists(recoveryFile));
+            w->setPrompt([](const QString &, const QString &, QMessageBox::StandardButtons) { return QMessageBox::Cancel; });
+            w->hide(); // destroyed without closeEvent: as a crash would leave it
+        }
+        m_prompt.choice = 0; // Recover
+        auto w = openWindow(stream);
+        QCOMPARE(m_prompt.asked, 1);
+        QCOMPARE(w->currentEditor()->document().state, AnnotationState::Done);
+        QVERIFY(w->currentEditor()->isModified()); // recovered, not yet saved
+        w->action(QStringLiteral("save"))->trigger();
+        QVERIFY(!QFileInfo::exists(recoveryFile));
+    }
+
     void undoneEditLeavesNoRecovery()
     {
         // Relabel, autosave, undo back to the saved state, quit (no question: nothing changed):
