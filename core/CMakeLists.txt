@@ -26,6 +26,7 @@ add_library(xtas_core STATIC
   annotation/recoverystore.h annotation/recoverystore.cpp
   annotation/playbackclock.h annotation/playbackclock.cpp
   review/streamoverlay.h review/streamoverlay.cpp
+  review/predictionsinfo.h review/predictionsinfo.cpp
   annotation/annotationworkspace.h annotation/annotationworkspace.cpp
   review/reviewqueue.h review/reviewqueue.cpp
   session/workbenchsession.h session/workbenchsession.cpp

@@ -25,7 +25,7 @@ set(XTAS_CORE_TESTS
   test_segments test_vocabulary test_labelfile test_npy test_dataset test_annotationdocument
   test_annotationeditor test_validator test_synth test_scenerenderer test_videoframereader
   test_metrics test_intent test_anticipation test_uncertainty test_vlm test_vlmclient test_vlmcorrection
-  test_interchange test_agreement test_session test_parallel_plan_runner)
+  test_interchange test_agreement test_session test_parallel_plan_runner test_predictionsinfo)
 
 xtas_add_test(test_segments SOURCES test_segments.cpp LIBS xtas_core)
 xtas_add_test(test_vocabulary SOURCES test_vocabulary.cpp LIBS xtas_core)
@@ -35,6 +35,7 @@ xtas_add_test(test_dataset SOURCES test_dataset.cpp LIBS xtas_core)
 xtas_add_test(test_annotationdocument SOURCES test_annotationdocument.cpp LIBS xtas_core)
 xtas_add_test(test_annotationeditor SOURCES test_annotationeditor.cpp LIBS xtas_core)
 xtas_add_test(test_session SOURCES test_session.cpp LIBS xtas_core)
+xtas_add_test(test_predictionsinfo SOURCES test_predictionsinfo.cpp LIBS xtas_core)
 xtas_add_test(test_validator SOURCES test_validator.cpp LIBS xtas_core)
 xtas_add_test(test_synth SOURCES test_synth.cpp LIBS xtas_core)
 xtas_add_test(test_scenerenderer SOURCES test_scenerenderer.cpp LIBS xtas_core ${OpenCV_LIBS})

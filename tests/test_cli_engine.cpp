@@ -255,6 +255,25 @@ private Q_SLOTS:
             QCOMPARE(size->at(0, t), float(members));
             QVERIFY(conf->at(0, t) > 1.0f / 22 - 1e-6f && conf->at(0, t) <= 1.0f + 1e-6f);
         }
+        // Another model (uncalibrated) into the same folder on another split: each stream keeps the
+        // record of the model that wrote it, the temperature its logits are read with included.
+        const Run other = runXtas({QStringLiteral("predict"), QStringLiteral("--model"), m_bundle, QStringLiteral("--data"), m_data,
+                                   QStringLiteral("--split"), QStringLiteral("robot_val"), QStringLiteral("--out"), pred});
+        QVERIFY2(other.code == 0, qPrintable(other.err));
+        const QJsonObject streams = readJson(pred + QStringLiteral("/predictions.json")).value(QStringLiteral("streams")).toObject();
+        QCOMPARE(streams.size(), 4); // the two views of one robot_test and of one robot_val demonstration
+        int testStreams = 0;
+        for (const QString &name : streams.keys()) {
+            const QJsonObject r = streams.value(name).toObject();
+            const bool test = r.value(QStringLiteral("split")).toString() == QLatin1String("robot_test");
+            testStreams += test;
+            QCOMPARE(QFileInfo::exists(pred + QLatin1Char('/') + name + QStringLiteral(".sets.npy")), test);
+            QCOMPARE(r.value(QStringLiteral("bundle")).toString(), test ? bundle : m_bundle);
+            QCOMPARE(r.value(QStringLiteral("temperature")).toDouble(), test ? c.value(QStringLiteral("temperature")).toDouble() : 1.0);
+            QCOMPARE(r.value(QStringLiteral("sets")).toString(), test ? QStringLiteral("global") : QString());
+            QCOMPARE(r.value(QStringLiteral("split")).toString(), test ? QStringLiteral("robot_test") : QStringLiteral("robot_val"));
+        }
+        QCOMPARE(testStreams, 2);
     }
 
     void conformalFromPredictionFolders()

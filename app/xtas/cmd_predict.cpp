@@ -7,6 +7,7 @@
 #include "ml/segmenter.h"
 #include "ml/splitinference.h"
 #include "ml/trainer.h"
+#include "review/predictionsinfo.h"
 #include "uncertainty/calibratedframes.h"
 #include "uncertainty/conformal.h"
 #include "uncertainty/temperaturescaling.h"
@@ -93,15 +94,16 @@ int runPredict(const QStringList &args)
         thresholds = *t;
     }
     const SplitLogits &split = loaded->split;
-    // How the folder was made: the temperature lets readers form the calibrated probabilities.
-    const QJsonObject info{{QStringLiteral("schema"), QStringLiteral("xtas-predictions")},
-                           {QStringLiteral("bundle"), loaded->model.bundle().folder},
-                           {QStringLiteral("causal"), loaded->model.isCausal()},
-                           {QStringLiteral("temperature"), temperature},
-                           {QStringLiteral("sets"), thresholds ? setsMethod : QString()},
-                           {QStringLiteral("split"), parser.value(QStringLiteral("split"))}};
-    if (auto ok = writeFileAtomically(outDir.filePath(QStringLiteral("predictions.json")), QJsonDocument(info).toJson(QJsonDocument::Indented)); !ok) {
-        err() << "xtas predict: " << ok.error() << "\n";
+    // How each stream's files were made (review/predictionsinfo.h), recorded once they are written:
+    // the temperature lets readers form the calibrated probabilities.
+    const QJsonObject record{{QStringLiteral("bundle"), loaded->model.bundle().folder},
+                             {QStringLiteral("causal"), loaded->model.isCausal()},
+                             {QStringLiteral("temperature"), temperature},
+                             {QStringLiteral("sets"), thresholds ? setsMethod : QString()},
+                             {QStringLiteral("split"), parser.value(QStringLiteral("split"))},
+                             {QStringLiteral("written_by"), QStringLiteral("xtas predict")}};
+    if (!QDir().mkpath(outDir.path())) {
+        err() << "xtas predict: " << outDir.path() << ": cannot create the folder\n";
         return 1;
     }
     for (int i = 0; i < split.streams.size(); ++i) {
@@ -131,6 +133,8 @@ int runPredict(const QStringList &args)
                 if (const QString stale = outDir.filePath(name + QLatin1String(suffix)); QFileInfo::exists(stale) && !QFile::remove(stale))
                     ok = makeError(QStringLiteral("%1: cannot remove the earlier run's file").arg(stale));
         }
+        if (ok)
+            ok = recordPredictions(outDir.path(), {name}, record);
         if (!ok) {
             err() << "xtas predict: " << ok.error() << "\n";
             return 1;

@@ -1,5 +1,7 @@
 #include "review/streamoverlay.h"
 
+#include "review/predictionsinfo.h"
+
 #include "common/atomicfile.h"
 #include "common/textio.h"
 #include "data/finitecheck.h"
@@ -113,10 +115,8 @@ Expected<std::optional<StreamOverlay>> loadStreamOverlay(const QString &predDir,
         if (logits->cols() != n)
             return makeError(QStringLiteral("%1: %2 frames, but %3 has %4").arg(file(".logits.npy")).arg(logits->cols()).arg(file(".txt")).arg(n));
         // The temperature `xtas predict` recorded, so the probabilities are the calibrated ones.
-        double temperature = 1.0;
-        if (QFileInfo::exists(dir.filePath(QStringLiteral("predictions.json"))))
-            if (Expected<QByteArray> bytes = readWholeFile(dir.filePath(QStringLiteral("predictions.json"))))
-                temperature = QJsonDocument::fromJson(*bytes).object().value(QStringLiteral("temperature")).toDouble(1.0);
+        // This stream's: a folder can hold the predictions of several models.
+        const double temperature = predictionRecord(predDir, stream).value(QStringLiteral("temperature")).toDouble(1.0);
         const FloatMatrix probs = softmaxColumns(*logits, temperature > 0 ? temperature : 1.0);
         out.setProbabilities(probs);
         out.confidence = frameConfidence(probs);
@@ -151,13 +151,11 @@ Expected<std::optional<StreamOverlay>> loadStreamOverlay(const QString &predDir,
     return std::optional<StreamOverlay>(std::move(out));
 }
 
-Expected<void> saveOverlayFolderInfo(const QString &dir, const QString &bundle)
+Expected<void> saveOverlayFolderInfo(const QString &dir, const QString &bundle, const QStringList &streams)
 {
-    if (!QDir().mkpath(dir))
-        return makeError(QStringLiteral("%1: cannot create the folder").arg(dir));
-    const QJsonObject info{{QStringLiteral("temperature"), 1.0}, {QStringLiteral("bundle"), QDir::cleanPath(bundle)},
-                           {QStringLiteral("written_by"), QStringLiteral("xtas-workbench")}};
-    return writeFileAtomically(QDir(dir).filePath(QStringLiteral("predictions.json")), QJsonDocument(info).toJson());
+    const QJsonObject record{{QStringLiteral("temperature"), 1.0}, {QStringLiteral("bundle"), QDir::cleanPath(bundle)},
+                             {QStringLiteral("written_by"), QStringLiteral("xtas-workbench")}};
+    return recordPredictions(dir, streams, record);
 }
 
 Expected<void> saveStreamOverlay(const QString &dir, const StreamOverlay &overlay, const Vocabulary &vocabulary)

@@ -57,8 +57,9 @@ Expected<std::optional<StreamOverlay>> loadStreamOverlay(const QString &predDir,
 // known .logits.npy as log-probabilities with temperature 1, .confidence.npy, .setsize.npy,
 // .sets.npy), each file atomically. The frames' probabilities come back to within float rounding.
 Expected<void> saveStreamOverlay(const QString &dir, const StreamOverlay &overlay, const Vocabulary &vocabulary);
-// predictions.json of such a folder: temperature 1 and the bundle that made the predictions.
-Expected<void> saveOverlayFolderInfo(const QString &dir, const QString &bundle);
+// Records in predictions.json of such a folder (review/predictionsinfo.h) that `streams` were
+// written with temperature 1 from `bundle`; the other streams' records stay.
+Expected<void> saveOverlayFolderInfo(const QString &dir, const QString &bundle, const QStringList &streams);
 
 // suggestions.json of `xtas vlm`: stream name -> its suggestions. Errors name the file.
 Expected<QHash<QString, std::vector<VlmSuggestionView>>> loadVlmSuggestions(const QString &path, const Vocabulary &vocabulary);

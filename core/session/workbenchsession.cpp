@@ -209,18 +209,21 @@ void WorkbenchSession::setOverlays(std::vector<StreamOverlay> overlays, bool kee
 {
     if (overlays.empty())
         return;
-    QStringList streams;
-    if (keep) // once for the folder: which bundle, temperature 1
-        if (auto ok = saveOverlayFolderInfo(keptPredictionsFolder(m_dataset.root), m_bundle); !ok)
-            Q_EMIT problem(ok.error());
+    QStringList streams, kept;
     for (StreamOverlay &o : overlays) {
-        if (keep)
+        if (keep) {
             if (auto ok = saveStreamOverlay(keptPredictionsFolder(m_dataset.root), o, m_dataset.vocabulary); !ok)
                 Q_EMIT problem(tr("The prediction of %1 is shown but not kept: %2").arg(o.stream, ok.error()));
+            else
+                kept << o.stream;
+        }
         o.attachSuggestions(m_suggestions.value(o.stream));
         streams << o.stream;
         m_overlays.insert(o.stream, std::move(o));
     }
+    if (!kept.isEmpty()) // which bundle made them, temperature 1; the folder's other streams keep theirs
+        if (auto ok = saveOverlayFolderInfo(keptPredictionsFolder(m_dataset.root), m_bundle, kept); !ok)
+            Q_EMIT problem(ok.error());
     rebuildReview();
     Q_EMIT overlaysChanged(streams);
 }

@@ -1,0 +1,28 @@
+#pragma once
+// predictions.json of a prediction folder (`xtas predict --out`, the workbench's kept
+// predictions): how each stream's files were made. One record per stream under "streams"
+// (bundle, temperature, causal, sets, split, written_by), so that a folder written by several
+// models (another split, another bundle, the workbench's inference on one stream) reads each
+// stream's logits with the temperature of the model that wrote them. The top-level fields are the
+// last writer's, as folders written before the per-stream records had only those.
+// Headless: no torch.
+
+#include "common/expected.h"
+
+#include <QJsonObject>
+#include <QString>
+#include <QStringList>
+
+namespace xtas {
+
+// The record of `stream`: its "streams" entry, else (a folder from before the records) the
+// top-level fields; empty when there is no predictions.json or it cannot be read.
+QJsonObject predictionRecord(const QString &dir, const QString &stream);
+
+// Records `record` for `streams` in dir/predictions.json (atomically), keeping every other
+// stream's record. A folder from before the records gives its top-level fields to the streams it
+// already holds (<stream>.txt) and that are not written now; a predictions.json that is not a JSON
+// object holds nothing to keep and is replaced.
+Expected<void> recordPredictions(const QString &dir, const QStringList &streams, const QJsonObject &record);
+
+} // namespace xtas
