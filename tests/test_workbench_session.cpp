@@ -20,6 +20,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
+#include <QPlainTextEdit>
 #include <QProcess>
 #include <QScrollBar>
 #include <QSettings>
@@ -452,6 +453,66 @@ private Q_SLOTS:
         // A dataset that opens cleanly leaves no problem behind.
         QVERIFY(w.openDataset(freshSample(QStringLiteral("clean")), &error, true));
         QVERIFY2(!statusOf(w).contains(QStringLiteral("TASK.json")), qPrintable(statusOf(w)));
+    }
+
+    // Each message overwrites the last; the status line keeps them, with their time, for View >
+    // Messages (Ctrl+Shift+M) and a click on the line, and an open Messages window follows.
+    void earlierMessagesStayInTheMessagesWindow()
+    {
+        auto w = windowOn(QStringLiteral("messages"), QStringLiteral("robot_001_left"));
+        QVERIFY(w);
+        StatusLine *line = w->statusLine();
+        QDateTime now(QDate(2026, 12, 21), QTime(9, 30, 0));
+        line->setClock([&now] { return now; });
+        const std::size_t before = line->history().size();
+        QVERIFY(before >= 1); // the dataset's summary
+        w->seek(200);
+        w->action(QStringLiteral("split"))->trigger();
+        now = now.addSecs(65);
+        w->action(QStringLiteral("undo"))->trigger();
+        const QString undone = statusOf(*w);
+        QVERIFY2(undone.startsWith(QStringLiteral("Undone: ")), qPrintable(undone));
+        now = now.addSecs(1);
+        QString error;
+        QVERIFY(!w->loadSuggestions(m_dir.filePath(QStringLiteral("no-such-suggestions.json")), &error, true));
+        now = now.addSecs(1);
+        w->action(QStringLiteral("save"))->trigger();
+        QVERIFY2(statusOf(*w) != undone, qPrintable(statusOf(*w)));
+        const std::deque<StatusLine::Entry> &h = line->history();
+        QVERIFY(h.size() >= before + 2);
+        const auto found = std::find_if(h.begin(), h.end(), [&](const StatusLine::Entry &e) { return e.text == undone; });
+        QVERIFY(found != h.end());
+        QCOMPARE(found->time, QDateTime(QDate(2026, 12, 21), QTime(9, 31, 5)));
+        QCOMPARE(h.back().text, statusOf(*w));
+        // The same message twice in a row is one line; an empty one none.
+        const std::size_t n = h.size();
+        line->setText(statusOf(*w));
+        line->setText(QString());
+        QCOMPARE(line->history().size(), n);
+
+        // View > Messages lists them, oldest first; an open window takes the new ones.
+        QAction *messages = w->action(QStringLiteral("messages"));
+        QVERIFY(messages);
+        QCOMPARE(messages->shortcut(), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_M));
+        messages->trigger();
+        QVERIFY(line->historyView() && line->historyView()->window()->isVisible());
+        QString text = line->historyView()->toPlainText();
+        QVERIFY2(text.contains(QStringLiteral("2026-12-21 09:31:05  ") + undone), qPrintable(text));
+        QVERIFY2(text.indexOf(undone) < text.lastIndexOf(statusOf(*w)), qPrintable(text));
+        now = now.addSecs(1);
+        line->setText(QStringLiteral("one more"));
+        QVERIFY(line->historyView()->toPlainText().endsWith(QStringLiteral("2026-12-21 09:31:08  one more")));
+        line->historyView()->window()->close();
+        // A click on the line opens it too.
+        QTest::mouseClick(line, Qt::LeftButton);
+        QVERIFY(line->historyView()->window()->isVisible());
+        // The oldest go once 500 are kept; the open window drops them too.
+        for (int i = 0; i < 600; ++i)
+            line->setText(QStringLiteral("message %1").arg(i));
+        QCOMPARE(line->history().size(), StatusLine::kKept);
+        QCOMPARE(line->history().front().text, QStringLiteral("message 100"));
+        QCOMPARE(line->historyView()->document()->blockCount(), int(StatusLine::kKept));
+        QVERIFY(line->historyView()->toPlainText().endsWith(QStringLiteral("message 599")));
     }
 
     // A job just started is the one the jobs panel shows.

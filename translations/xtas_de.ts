@@ -1442,6 +1442,10 @@ Sie gehören zu diesem Datensatz. Abbrechen? (Ein abgebrochenes Training behält
         <source>%1 — %2</source>
         <translation>%1 — %2</translation>
     </message>
+    <message>
+        <source>&amp;Messages...</source>
+        <translation>&amp;Meldungen...</translation>
+    </message>
 </context>
 <context>
     <name>xtas::NowNextPanel</name>
@@ -1867,6 +1871,17 @@ Sie gehören zu diesem Datensatz. Abbrechen? (Ein abgebrochenes Training behält
     <message>
         <source>Annotator</source>
         <translation>Annotator</translation>
+    </message>
+</context>
+<context>
+    <name>xtas::StatusLine</name>
+    <message>
+        <source>Click for the earlier messages (View &gt; Messages)</source>
+        <translation>Klicken für die früheren Meldungen (Ansicht &gt; Meldungen)</translation>
+    </message>
+    <message>
+        <source>Messages</source>
+        <translation>Meldungen</translation>
     </message>
 </context>
 <context>

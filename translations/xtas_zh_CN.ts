@@ -1435,6 +1435,10 @@ They belong to this dataset. Cancel them? (A cancelled training run keeps its la
         <source>%1 — %2</source>
         <translation>%1 — %2</translation>
     </message>
+    <message>
+        <source>&amp;Messages...</source>
+        <translation>消息(&amp;M)...</translation>
+    </message>
 </context>
 <context>
     <name>xtas::NowNextPanel</name>
@@ -1859,6 +1863,17 @@ They belong to this dataset. Cancel them? (A cancelled training run keeps its la
     <message>
         <source>Annotator</source>
         <translation>标注者</translation>
+    </message>
+</context>
+<context>
+    <name>xtas::StatusLine</name>
+    <message>
+        <source>Click for the earlier messages (View &gt; Messages)</source>
+        <translation>点击查看之前的消息（视图 &gt; 消息）</translation>
+    </message>
+    <message>
+        <source>Messages</source>
+        <translation>消息</translation>
     </message>
 </context>
 <context>

@@ -1,6 +1,7 @@
 # xtas_ui: Qt Widgets on top of the core (xtas_core, and xtas_ml's plain-C++ API for inference
 # jobs). No ML or file-format work here.
 add_library(xtas_ui STATIC
+  statusline.h statusline.cpp
   mainwindow.h mainwindow.cpp mainwindow_editing.cpp mainwindow_jobs.cpp mainwindow_review.cpp mainwindow_intent.cpp mainwindow_exchange.cpp mainwindow_session.cpp mainwindow_status.cpp
   nownextpanel.h nownextpanel.cpp
   jobspanel.h jobspanel.cpp

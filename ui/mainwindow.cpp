@@ -146,7 +146,8 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     side->setMinimumWidth(300);
     side->tabBar()->setUsesScrollButtons(true); // long tab names (de) must not widen the panel
     setCentralWidget(main);
-    m_status = new QLabel;
+    m_status = new StatusLine;
+    m_status->setObjectName(QStringLiteral("status"));
     // A long message is cut at the window's edge instead of widening the window past the screen.
     m_status->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
     m_status->setMinimumWidth(1);
@@ -245,7 +246,7 @@ MainWindow::MainWindow(QString sampleFolder, QWidget *parent, RecoveryStore reco
     connect(m_reviewPanel, &ReviewPanel::acceptAllRequested, this, &MainWindow::acceptAll);
     connect(m_reviewPanel, &ReviewPanel::scopeChanged, this, &MainWindow::rebuildReview);
     m_session->setEditorOpener([this](const QString &stream) { return openEditorAsking(stream); });
-    connect(m_session, &WorkbenchSession::problem, m_status, &QLabel::setText);
+    connect(m_session, &WorkbenchSession::problem, m_status, &StatusLine::setText);
     connect(m_session, &WorkbenchSession::bundleChanged, this, [this] {
         showActiveModel();
         updateActions();

@@ -12,6 +12,7 @@
 #include "review/streamoverlay.h"
 #include "session/workbenchsession.h"
 #include "settings/workbenchsettings.h"
+#include "statusline.h"
 #include "data/dataset.h"
 #include "intent/anticipation.h"
 #include "intent/mistake.h"
@@ -67,6 +68,8 @@ public:
     WorkbenchSession *session() const { return m_session; }
     bool selectStream(const QString &name);
     QString currentStream() const { return m_stream; }
+    // The status bar's message line and the messages it showed (View > Messages).
+    StatusLine *statusLine() const { return m_status; }
     AnnotationEditor *currentEditor() const;
     AnnotationWorkspace *workspace() const { return m_session->workspace(); }
 
@@ -289,7 +292,7 @@ private:
     QHBoxLayout *m_transport = nullptr;
     QComboBox *m_speed = nullptr;
     QLabel *m_position = nullptr;
-    QLabel *m_status = nullptr;
+    StatusLine *m_status = nullptr; // keeps what it showed: View > Messages
     QString m_openProblem; // the first problem met opening the dataset, leading the status line's first messages
     QString withOpenProblem(const QString &message) const;
     QTimer *m_autosave = nullptr;

@@ -142,6 +142,10 @@ void MainWindow::createActions()
                     [this] { m_timeline->zoomIn(); });
     addPlayerAction(view, QStringLiteral("zoomOut"), tr("Zoom &Out"), {QKeySequence::ZoomOut, QKeySequence(Qt::Key_Minus)}, [this] { m_timeline->zoomOut(); });
     addPlayerAction(view, QStringLiteral("zoomFit"), tr("&Fit Timeline"), {QKeySequence(Qt::CTRL | Qt::Key_0)}, [this] { m_timeline->fitAll(); });
+    view->addSeparator();
+    // Each message overwrites the last; the earlier ones stay here (a click on the line opens it too).
+    named(view->addAction(tr("&Messages..."), m_status, &StatusLine::showHistory), QStringLiteral("messages"))
+        ->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_M));
 
     QMenu *help = menuBar()->addMenu(tr("&Help"));
     help->addAction(tr("&Keyboard Shortcuts"), this, [this] {
