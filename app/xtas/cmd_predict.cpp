@@ -2,7 +2,6 @@
 #include "commands.h"
 
 #include "data/dataset.h"
-#include "common/atomicfile.h"
 #include "data/labelfile.h"
 #include "ml/segmenter.h"
 #include "ml/splitinference.h"

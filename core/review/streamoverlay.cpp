@@ -1,11 +1,9 @@
 #include "review/streamoverlay.h"
 
-#include "review/predictionsinfo.h"
-
-#include "common/atomicfile.h"
 #include "common/textio.h"
 #include "data/finitecheck.h"
 #include "data/labelfile.h"
+#include "review/predictionsinfo.h"
 #include "uncertainty/temperaturescaling.h"
 
 #include <QDir>
