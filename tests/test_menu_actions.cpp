@@ -50,7 +50,7 @@ private Q_SLOTS:
         // rejected from inside its own event loop.
         QStringList dialogs;
         QTimer closer;
-        closer.setInterval(0);
+        closer.setInterval(20);
         connect(&closer, &QTimer::timeout, [&] {
             if (QWidget *modal = QApplication::activeModalWidget()) {
                 dialogs << modal->metaObject()->className();
@@ -107,8 +107,8 @@ private Q_SLOTS:
                  qPrintable(dialogs.join(QLatin1Char(' '))));
 
         // The inference and live jobs the walk started finish; then Quit closes the window.
-        QTRY_VERIFY_WITH_TIMEOUT(w->jobs()->unfinished().empty(), 600000);
         closer.stop();
+        QTRY_VERIFY_WITH_TIMEOUT(w->jobs()->unfinished().empty(), 600000);
         quit->trigger();
         QTRY_VERIFY(!w->isVisible());
     }

@@ -20,6 +20,7 @@
 
 #ifdef Q_OS_LINUX
 #include <cerrno>
+#include <csignal>
 #include <poll.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -339,19 +340,19 @@ private Q_SLOTS:
 
     void runsDieWithTheirParent()
     {
-#ifndef Q_OS_LINUX
-        QSKIP("the parent-death signal is Linux only");
+#if !defined(Q_OS_LINUX) || !defined(SYS_pidfd_open)
+        QSKIP("the parent-death signal is Linux only (and waiting on it needs pidfd_open)");
 #else
         // This binary as `xtas experiment`: its one run echoes its pid and sleeps. SIGKILL the parent
-        // (it cannot clean up); the run must end on its own. Without the guard the sleep outlives the
-        // test: poll() would wait for it and ctest's timeout fails the test.
+        // (it cannot clean up); the run must end on its own. The waits are hang guards only: a run
+        // that outlives them is the failure, and is killed so that no test leaves it behind.
         QProcess parent;
         parent.setProcessChannelMode(QProcess::ForwardedErrorChannel);
         parent.start(QCoreApplication::applicationFilePath(), {QStringLiteral("--plan-parent")});
-        QVERIFY2(parent.waitForStarted(-1), qPrintable(parent.errorString()));
+        QVERIFY2(parent.waitForStarted(60000), qPrintable(parent.errorString()));
         QByteArray out;
         qint64 pid = 0;
-        while (pid == 0 && parent.waitForReadyRead(-1)) {
+        while (pid == 0 && parent.waitForReadyRead(60000)) {
             out += parent.readAll();
             const auto match = QRegularExpression(QStringLiteral("\\[sleeper\\] pid (\\d+)\n")).match(QString::fromUtf8(out));
             if (match.hasMatch())
@@ -359,14 +360,24 @@ private Q_SLOTS:
         }
         QVERIFY2(pid > 0, out.constData());
         const int pidfd = int(syscall(SYS_pidfd_open, pid_t(pid), 0));
-        if (pidfd < 0 && errno == ENOSYS)
-            QSKIP("this kernel has no pidfd_open to wait on another process with");
+        if (pidfd < 0 && (errno == ENOSYS || errno == EPERM)) { // an old kernel, or a sandbox that refuses it
+            parent.kill();
+            parent.waitForFinished(60000);
+            ::kill(pid_t(pid), SIGKILL);
+            QSKIP("pidfd_open is not available here to wait on another process with");
+        }
         QVERIFY2(pidfd >= 0, "the run must still be there while its parent lives");
         parent.kill();
-        QVERIFY(parent.waitForFinished(-1));
+        QVERIFY(parent.waitForFinished(60000));
         pollfd wait{pidfd, POLLIN, 0};
-        QCOMPARE(poll(&wait, 1, -1), 1); // readable once the run has exited
+        int ready = 0;
+        do
+            ready = poll(&wait, 1, 60000); // readable once the run has exited
+        while (ready < 0 && errno == EINTR);
         close(pidfd);
+        if (ready != 1)
+            ::kill(pid_t(pid), SIGKILL);
+        QCOMPARE(ready, 1);
 #endif
     }
 };

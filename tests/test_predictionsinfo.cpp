@@ -10,6 +10,7 @@
 #include "uncertainty/temperaturescaling.h"
 
 #include <QDir>
+#include <QFileInfo>
 #include <QJsonDocument>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -69,6 +70,36 @@ private Q_SLOTS:
         QCOMPARE(a.value(QStringLiteral("temperature")).toDouble(), 0.7);
         QCOMPARE(a.value(QStringLiteral("split")).toString(), QStringLiteral("robot_test"));
         QCOMPARE(predictionRecord(dir.path(), QStringLiteral("b")).value(QStringLiteral("bundle")).toString(), QStringLiteral("new"));
+    }
+
+    void aStreamBeingRewrittenHasNoRecord()
+    {
+        QTemporaryDir dir;
+        QVERIFY(recordPredictions(dir.path(), {QStringLiteral("a"), QStringLiteral("b")}, record(QStringLiteral("m1"), 0.8)).ok());
+        QVERIFY(forgetPredictions(dir.path(), {QStringLiteral("a")}).ok());
+        QVERIFY(predictionRecord(dir.path(), QStringLiteral("a")).isEmpty()); // read with temperature 1 until recorded again
+        QCOMPARE(predictionRecord(dir.path(), QStringLiteral("b")).value(QStringLiteral("temperature")).toDouble(), 0.8);
+    }
+
+    void aFolderWithOnlyLogitsKeepsItsTemperature()
+    {
+        QTemporaryDir dir;
+        xtas::test::writeFile(dir.filePath(QStringLiteral("predictions.json")), R"({"bundle": "old", "temperature": 0.7})");
+        xtas::test::writeFile(dir.filePath(QStringLiteral("a.logits.npy")), "not read here");
+        QVERIFY(recordPredictions(dir.path(), {QStringLiteral("b")}, record(QStringLiteral("new"), 1.2)).ok());
+        QCOMPARE(predictionRecord(dir.path(), QStringLiteral("a")).value(QStringLiteral("temperature")).toDouble(), 0.7);
+    }
+
+    void aFileThatCannotBeReadIsNotOverwritten()
+    {
+        // A predictions.json that is there but unreadable (here a folder of that name) holds records
+        // nobody can see: writing must fail rather than replace them.
+        QTemporaryDir dir;
+        QVERIFY(QDir(dir.path()).mkdir(QStringLiteral("predictions.json")));
+        const Expected<void> ok = recordPredictions(dir.path(), {QStringLiteral("a")}, record(QStringLiteral("m"), 2.0));
+        QVERIFY(!ok.ok());
+        QVERIFY2(ok.error().contains(QStringLiteral("predictions.json")), qPrintable(ok.error()));
+        QVERIFY(QFileInfo(dir.filePath(QStringLiteral("predictions.json"))).isDir());
     }
 
     void aBrokenFileIsReplaced()

@@ -459,10 +459,10 @@ private Q_SLOTS:
     // Messages (Ctrl+Shift+M) and a click on the line, and an open Messages window follows.
     void earlierMessagesStayInTheMessagesWindow()
     {
+        QDateTime now(QDate(2026, 12, 21), QTime(9, 30, 0)); // outlives the window whose clock it is
         auto w = windowOn(QStringLiteral("messages"), QStringLiteral("robot_001_left"));
         QVERIFY(w);
         StatusLine *line = w->statusLine();
-        QDateTime now(QDate(2026, 12, 21), QTime(9, 30, 0));
         line->setClock([&now] { return now; });
         const std::size_t before = line->history().size();
         QVERIFY(before >= 1); // the dataset's summary
@@ -483,12 +483,14 @@ private Q_SLOTS:
         const auto found = std::find_if(h.begin(), h.end(), [&](const StatusLine::Entry &e) { return e.text == undone; });
         QVERIFY(found != h.end());
         QCOMPARE(found->time, QDateTime(QDate(2026, 12, 21), QTime(9, 31, 5)));
-        QCOMPARE(h.back().text, statusOf(*w));
-        // The same message twice in a row is one line; an empty one none.
+        const QString saved = statusOf(*w);
+        QCOMPARE(h.back().text, saved);
+        // The same message twice in a row is one line; an empty one clears the line and adds none.
         const std::size_t n = h.size();
-        line->setText(statusOf(*w));
+        line->setText(saved);
         line->setText(QString());
         QCOMPARE(line->history().size(), n);
+        QCOMPARE(statusOf(*w), QString());
 
         // View > Messages lists them, oldest first; an open window takes the new ones.
         QAction *messages = w->action(QStringLiteral("messages"));
@@ -498,7 +500,7 @@ private Q_SLOTS:
         QVERIFY(line->historyView() && line->historyView()->window()->isVisible());
         QString text = line->historyView()->toPlainText();
         QVERIFY2(text.contains(QStringLiteral("2026-12-21 09:31:05  ") + undone), qPrintable(text));
-        QVERIFY2(text.indexOf(undone) < text.lastIndexOf(statusOf(*w)), qPrintable(text));
+        QVERIFY2(text.indexOf(undone) >= 0 && text.indexOf(undone) < text.lastIndexOf(saved), qPrintable(text));
         now = now.addSecs(1);
         line->setText(QStringLiteral("one more"));
         QVERIFY(line->historyView()->toPlainText().endsWith(QStringLiteral("2026-12-21 09:31:08  one more")));

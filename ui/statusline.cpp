@@ -14,6 +14,8 @@ StatusLine::StatusLine(QWidget *parent) : QLabel(parent), m_clock([] { return QD
     setToolTip(tr("Click for the earlier messages (View > Messages)"));
 }
 
+QPlainTextEdit *StatusLine::historyView() const { return m_view.data(); }
+
 QString StatusLine::line(const Entry &e)
 {
     return QStringLiteral("%1  %2").arg(e.time.toString(QStringLiteral("yyyy-MM-dd HH:mm:ss")), e.text);
@@ -25,15 +27,10 @@ void StatusLine::setText(const QString &text)
     if (text.isEmpty() || (!m_history.empty() && m_history.back().text == text))
         return;
     m_history.push_back({m_clock(), text});
-    const bool dropped = m_history.size() > kKept;
-    if (dropped)
+    if (m_history.size() > kKept)
         m_history.pop_front();
-    if (m_view) { // an open Messages window follows
-        if (dropped)
-            fillView();
-        else
-            m_view->appendPlainText(line(m_history.back()));
-    }
+    if (m_view) // an open Messages window follows (it drops its oldest lines itself)
+        m_view->appendPlainText(line(m_history.back()));
 }
 
 void StatusLine::fillView()
@@ -54,6 +51,7 @@ void StatusLine::showHistory()
         dialog->resize(760, 360);
         m_view = new QPlainTextEdit(dialog);
         m_view->setReadOnly(true);
+        m_view->setMaximumBlockCount(int(kKept));
         auto *buttons = new QDialogButtonBox(QDialogButtonBox::Close, dialog);
         connect(buttons, &QDialogButtonBox::rejected, dialog, &QDialog::close);
         auto *layout = new QVBoxLayout(dialog);
@@ -69,7 +67,7 @@ void StatusLine::showHistory()
 
 void StatusLine::mouseReleaseEvent(QMouseEvent *event)
 {
-    if (event->button() == Qt::LeftButton)
+    if (event->button() == Qt::LeftButton && rect().contains(event->position().toPoint())) // a click, not a drag off the line
         showHistory();
     QLabel::mouseReleaseEvent(event);
 }

@@ -5,6 +5,7 @@
 
 #include <QDateTime>
 #include <QLabel>
+#include <QPointer>
 
 #include <deque>
 #include <functional>
@@ -30,7 +31,7 @@ public:
     // The Messages window (created on first use, not modal): oldest first, scrolled to the newest;
     // while open it follows the new messages.
     void showHistory();
-    QPlainTextEdit *historyView() const { return m_view; }
+    QPlainTextEdit *historyView() const;
 
 public Q_SLOTS:
     // Shows `text` and keeps it; the same text twice in a row is kept once, an empty one not at all.
@@ -46,7 +47,7 @@ private:
 
     Clock m_clock;
     std::deque<Entry> m_history;
-    QPlainTextEdit *m_view = nullptr;
+    QPointer<QPlainTextEdit> m_view;
 };
 
 } // namespace xtas

@@ -110,7 +110,9 @@ int runPredict(const QStringList &args)
             return 130; // what was written is whole; the rest is not there
         const QString &name = split.streams[i];
         const FloatMatrix *logits = &split.data.logits[std::size_t(i)];
-        Expected<void> ok = writeNpy(outDir.filePath(name + QStringLiteral(".logits.npy")), *logits);
+        Expected<void> ok = forgetPredictions(outDir.path(), {name}); // an earlier model's record must not pass for these files
+        if (ok)
+            ok = writeNpy(outDir.filePath(name + QStringLiteral(".logits.npy")), *logits);
         if (ok)
             ok = writeLabelFile(outDir.filePath(name + QStringLiteral(".txt")), Segmenter::argmax(*logits), loaded->dataset.vocabulary);
         if (ok && thresholds) {

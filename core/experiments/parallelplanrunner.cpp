@@ -199,12 +199,13 @@ public:
 #ifdef Q_OS_LINUX
         // A run must not outlive the xtas that started it (a SIGKILL, an OOM kill): the kernel sends it
         // SIGTERM, which it handles like Ctrl+C (its last finished epoch stays; the same command resumes).
-        // If the parent died before prctl, the child's parent is no longer it: stop at once.
+        // If the parent died before prctl, the child's parent is no longer it: stop at once (_exit:
+        // until exec the child has the parent's SIGTERM handler, which would only set a flag).
         const pid_t parent = getpid();
         m_process.setChildProcessModifier([parent] {
             prctl(PR_SET_PDEATHSIG, SIGTERM);
             if (getppid() != parent)
-                raise(SIGTERM);
+                _exit(128 + SIGTERM);
         });
 #endif
         QObject::connect(&m_process, &QProcess::readyReadStandardOutput, &m_process, [this] { readLines(); });

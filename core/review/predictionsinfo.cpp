@@ -6,6 +6,10 @@
 #include <QDir>
 #include <QFileInfo>
 #include <QJsonDocument>
+#include <QLockFile>
+#include <QSet>
+
+#include <optional>
 
 namespace xtas {
 
@@ -14,13 +18,17 @@ namespace {
 const QString kFile = QStringLiteral("predictions.json");
 const QString kStreams = QStringLiteral("streams");
 
-QJsonObject readInfo(const QString &dir)
+// The file as an object: empty when there is none or it is not a JSON object (nothing in it can
+// be kept); an error when it is there but cannot be read (its records must not be overwritten).
+Expected<QJsonObject> readInfo(const QString &dir)
 {
     const QString path = QDir(dir).filePath(kFile);
     if (!QFileInfo::exists(path))
-        return {};
+        return QJsonObject();
     const Expected<QByteArray> bytes = readWholeFile(path);
-    return bytes ? QJsonDocument::fromJson(*bytes).object() : QJsonObject();
+    if (!bytes)
+        return Error{bytes.error()};
+    return QJsonDocument::fromJson(*bytes).object();
 }
 
 // The top-level fields of a folder written before the per-stream records: one run's.
@@ -31,34 +39,67 @@ QJsonObject topLevelRecord(QJsonObject info)
     return info;
 }
 
+// The streams a folder holds files of (<stream>.txt or <stream>.logits.npy).
+QSet<QString> streamsInFolder(const QString &dir)
+{
+    QSet<QString> out;
+    for (const QString &f : QDir(dir).entryList({QStringLiteral("*.txt")}, QDir::Files))
+        out.insert(f.chopped(4));
+    for (const QString &f : QDir(dir).entryList({QStringLiteral("*.logits.npy")}, QDir::Files))
+        out.insert(f.chopped(int(qstrlen(".logits.npy"))));
+    return out;
+}
+
+// Read, change, write back, with a lock: two writers into one folder (two splits predicted at
+// once, the workbench beside xtas predict) must not drop each other's streams.
+Expected<void> update(const QString &dir, const QStringList &streams, const std::optional<QJsonObject> &record)
+{
+    if (!QDir().mkpath(dir))
+        return makeError(QStringLiteral("%1: cannot create the folder").arg(dir));
+    QLockFile lock(QDir(dir).filePath(kFile + QStringLiteral(".lock")));
+    if (!lock.lock())
+        return makeError(QStringLiteral("%1: cannot lock %2").arg(dir, kFile));
+    const Expected<QJsonObject> old = readInfo(dir);
+    if (!old)
+        return Error{old.error()};
+    QJsonObject perStream = old->value(kStreams).toObject();
+    if (!old->isEmpty() && !old->contains(kStreams)) {
+        const QJsonObject earlier = topLevelRecord(*old);
+        for (const QString &s : streamsInFolder(dir))
+            perStream.insert(s, earlier);
+    }
+    for (const QString &s : streams) {
+        if (record)
+            perStream.insert(s, *record);
+        else
+            perStream.remove(s);
+    }
+    QJsonObject info = record ? *record : topLevelRecord(*old); // the last writer's fields, for readers of the older layout
+    info.insert(QStringLiteral("schema"), QStringLiteral("xtas-predictions"));
+    info.insert(kStreams, perStream);
+    return writeFileAtomically(QDir(dir).filePath(kFile), QJsonDocument(info).toJson(QJsonDocument::Indented));
+}
+
 } // namespace
 
 QJsonObject predictionRecord(const QString &dir, const QString &stream)
 {
-    const QJsonObject info = readInfo(dir);
-    if (!info.contains(kStreams))
-        return topLevelRecord(info);
-    return info.value(kStreams).toObject().value(stream).toObject();
+    const Expected<QJsonObject> info = readInfo(dir);
+    if (!info)
+        return {};
+    if (!info->contains(kStreams))
+        return topLevelRecord(*info);
+    return info->value(kStreams).toObject().value(stream).toObject();
 }
 
 Expected<void> recordPredictions(const QString &dir, const QStringList &streams, const QJsonObject &record)
 {
-    if (!QDir().mkpath(dir))
-        return makeError(QStringLiteral("%1: cannot create the folder").arg(dir));
-    const QJsonObject old = readInfo(dir);
-    QJsonObject perStream = old.value(kStreams).toObject();
-    if (!old.isEmpty() && !old.contains(kStreams)) {
-        const QJsonObject earlier = topLevelRecord(old);
-        for (const QFileInfo &f : QDir(dir).entryInfoList({QStringLiteral("*.txt")}, QDir::Files))
-            if (!streams.contains(f.completeBaseName()))
-                perStream.insert(f.completeBaseName(), earlier);
-    }
-    for (const QString &s : streams)
-        perStream.insert(s, record);
-    QJsonObject info = record; // the last writer's fields, for readers of the older layout
-    info.insert(QStringLiteral("schema"), QStringLiteral("xtas-predictions"));
-    info.insert(kStreams, perStream);
-    return writeFileAtomically(QDir(dir).filePath(kFile), QJsonDocument(info).toJson(QJsonDocument::Indented));
+    return update(dir, streams, record);
+}
+
+Expected<void> forgetPredictions(const QString &dir, const QStringList &streams)
+{
+    return update(dir, streams, std::nullopt);
 }
 
 } // namespace xtas

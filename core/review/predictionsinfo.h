@@ -19,10 +19,13 @@ namespace xtas {
 // top-level fields; empty when there is no predictions.json or it cannot be read.
 QJsonObject predictionRecord(const QString &dir, const QString &stream);
 
-// Records `record` for `streams` in dir/predictions.json (atomically), keeping every other
-// stream's record. A folder from before the records gives its top-level fields to the streams it
-// already holds (<stream>.txt) and that are not written now; a predictions.json that is not a JSON
-// object holds nothing to keep and is replaced.
+// Records `record` for `streams` in dir/predictions.json (atomically, under a lock file beside
+// it), keeping every other stream's record. A folder from before the records gives its top-level
+// fields to the streams it already holds (<stream>.txt or .logits.npy); a predictions.json that is
+// not a JSON object holds nothing to keep and is replaced; one that cannot be read is an error.
 Expected<void> recordPredictions(const QString &dir, const QStringList &streams, const QJsonObject &record);
+// Removes the records of `streams`, before their files are replaced: a writer that stops halfway
+// leaves no record that passes for the new files' (such a stream reads with temperature 1).
+Expected<void> forgetPredictions(const QString &dir, const QStringList &streams);
 
 } // namespace xtas
