@@ -33,26 +33,11 @@ private:
     AnnotationEditor::SideEffect m_effect;
 };
 
-bool sameLabels(const AnnotationDocument &a, const AnnotationDocument &b)
-{
-    return a.frameCount == b.frameCount && a.segments == b.segments;
-}
-
-bool sameContent(const AnnotationDocument &a, const AnnotationDocument &b)
-{
-    return sameLabels(a, b) && a.mistakes == b.mistakes;
-}
-
-bool sameState(const AnnotationDocument &a, const AnnotationDocument &b)
-{
-    return a.state == b.state && a.stateAuthor == b.stateAuthor && a.stateTime == b.stateTime;
-}
-
 // A step that changes what was marked done or approved (and does not set a state of its own, as a
 // recovered autosave does) puts the document back in progress.
 void resetStaleState(const AnnotationDocument &before, AnnotationDocument &after)
 {
-    if (after.state != AnnotationState::InProgress && !sameContent(before, after) && sameState(before, after)) {
+    if (after.state != AnnotationState::InProgress && !before.sameContent(after) && before.sameState(after)) {
         after.state = AnnotationState::InProgress;
         after.stateAuthor.clear();
         after.stateTime = QDateTime();
@@ -96,7 +81,7 @@ Expected<void> AnnotationEditor::push(Expected<AnnotationDocument> next, const Q
 {
     if (!next)
         return makeError(next.error());
-    if (sameLabels(*next, document()) && sameState(*next, document()))
+    if (next->sameLabels(document()) && next->sameState(document()))
         return {}; // a gesture that changed nothing is not an undo step
     resetStaleState(document(), *next);
     m_undo->push(new DocumentCommand(this, document(), std::move(*next), text));

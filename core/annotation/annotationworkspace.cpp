@@ -157,24 +157,15 @@ QStringList AnnotationWorkspace::saveAll()
     return errors;
 }
 
-namespace {
-
-// What an autosave could hold that the open document lacks: labels, confirmed mistakes, or the
-// review state (a stream marked done and never saved is work too).
-bool sameWork(const AnnotationDocument &a, const AnnotationDocument &b)
-{
-    return a.segments == b.segments && a.mistakes == b.mistakes && a.state == b.state && a.stateAuthor == b.stateAuthor &&
-           a.stateTime == b.stateTime;
-}
-
-} // namespace
-
 Expected<std::optional<RecoveredDocument>> AnnotationWorkspace::recovery(const QString &stream)
 {
     Expected<std::optional<RecoveredDocument>> found = m_store.read(m_dataset.root, stream, m_dataset.vocabulary);
     if (!found || !found->has_value())
         return found;
-    if (AnnotationEditor *e = openEditor(stream); e && sameWork((*found)->document, e->document())) {
+    // Nothing to recover only when the autosave holds no other labels, mistakes or review state (a
+    // stream marked done and never saved is work too).
+    const AnnotationDocument &autosaved = (*found)->document;
+    if (AnnotationEditor *e = openEditor(stream); e && autosaved.sameContent(e->document()) && autosaved.sameState(e->document())) {
         m_store.remove(m_dataset.root, stream); // nothing to recover: it is what we have
         return std::optional<RecoveredDocument>();
     }

@@ -78,6 +78,10 @@ public:
     int unlabelledFrames() const;
     // Empty when the segments tile [0, frameCount) without gaps or overlaps.
     QString checkConsistency() const;
+    // The same frames and segments; with the confirmed mistakes too; the same review state (who, when).
+    bool sameLabels(const AnnotationDocument &o) const { return frameCount == o.frameCount && segments == o.segments; }
+    bool sameContent(const AnnotationDocument &o) const { return sameLabels(o) && mistakes == o.mistakes; }
+    bool sameState(const AnnotationDocument &o) const { return state == o.state && stateAuthor == o.stateAuthor && stateTime == o.stateTime; }
 
     QByteArray toJson(const Vocabulary &vocabulary) const;
     static Expected<AnnotationDocument> fromJson(const QByteArray &json, const QString &fileName,
