@@ -5,6 +5,11 @@ target_link_libraries(bench_engine PRIVATE xtas_ml)
 target_compile_definitions(bench_engine PRIVATE XTAS_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_options(bench_engine PRIVATE ${XTAS_WARNING_FLAGS})
 
+# The BiLSTM's fused recurrence against torch's LSTM (training step time).
+add_executable(bench_lstm bench_lstm.cpp)
+target_link_libraries(bench_lstm PRIVATE xtas_ml)
+target_compile_options(bench_lstm PRIVATE ${XTAS_WARNING_FLAGS})
+
 # Feature extraction: decode vs inference, matmul peak, what X3D-M costs per hour of video.
 add_executable(bench_extract bench_extract.cpp)
 target_link_libraries(bench_extract PRIVATE xtas_ml ${OpenCV_LIBS})

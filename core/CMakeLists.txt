@@ -106,6 +106,7 @@ add_library(xtas_ml STATIC
   ml/segmentationnet.h ml/segmentationnet.cpp
   ml/asformernet.h ml/asformernet.cpp
   ml/bilstmnet.h ml/bilstmnet.cpp
+  ml/fusedlstm.h ml/fusedlstm.cpp
   ml/segmentationloss.h ml/segmentationloss.cpp
   ml/torchutil.h ml/torchutil.cpp
   ml/modelprobe.h ml/modelprobe.cpp
@@ -121,7 +122,7 @@ add_library(xtas_ml STATIC
   experiments/architectureexperiment.h experiments/architectureexperiment.cpp
   experiments/mistakesexperiment.h experiments/mistakesexperiment.cpp
 )
-target_link_libraries(xtas_ml PUBLIC xtas_core PRIVATE ${TORCH_LIBRARIES})
+target_link_libraries(xtas_ml PUBLIC xtas_core PRIVATE ${TORCH_LIBRARIES} Eigen3::Eigen)
 target_compile_options(xtas_ml PRIVATE ${XTAS_WARNING_FLAGS})
 # torch/torch.h costs ~20 s and 1.5 GB per file: compile it once.
 target_precompile_headers(xtas_ml PRIVATE <torch/torch.h>)

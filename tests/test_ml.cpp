@@ -236,6 +236,41 @@ private Q_SLOTS:
         QVERIFY2(words[3].toDouble() < 1e-4, qPrintable(out));
     }
 
+    // The BiLSTM's fused recurrence and hand-written backward through time against torch's LSTM:
+    // logits and every gradient, at batch 1 (training) and 3, on 1 frame (no recurrence), a few
+    // and many, with 1 and 2 layers and at the paper's size.
+    void fusedRecurrenceEqualsTorch_data()
+    {
+        QTest::addColumn<int>("layers");
+        QTest::addColumn<int>("hidden");
+        QTest::addColumn<int>("batch");
+        QTest::addColumn<int>("frames");
+        QTest::newRow("one frame") << 2 << 16 << 1 << 1;
+        QTest::newRow("one layer") << 1 << 16 << 1 << 9;
+        QTest::newRow("batch of 3") << 2 << 16 << 3 << 40;
+        QTest::newRow("long") << 2 << 16 << 1 << 600;
+        QTest::newRow("paper size") << 2 << 256 << 1 << 150;
+    }
+    void fusedRecurrenceEqualsTorch()
+    {
+        QFETCH(int, layers);
+        QFETCH(int, hidden);
+        QFETCH(int, batch);
+        QFETCH(int, frames);
+        ModelConfig c = tiny(QStringLiteral("bilstm"));
+        c.layersPG = layers;
+        c.featureMaps = hidden;
+        c.dropout = 0; // the two paths would draw different masks
+        const probe::RecurrenceCheck r = probe::fusedRecurrenceAgainstTorch(c, 17, batch, frames);
+        QVERIFY(r.fusedRan && r.referenceRan);
+        const QString what = QStringLiteral("logits %1, input gradient %2, parameter gradients %3")
+                                 .arg(r.logits)
+                                 .arg(r.inputGradient)
+                                 .arg(r.parameterGradient);
+        qInfo("%s", qPrintable(what));
+        QVERIFY2(r.logits < 1e-5 && r.inputGradient < 1e-4 && r.parameterGradient < 1e-4, qPrintable(what));
+    }
+
     void paddedBatchEqualsOneByOne_data()
     {
         QTest::addColumn<QString>("arch");

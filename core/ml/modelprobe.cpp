@@ -6,6 +6,8 @@
 
 #include <QFile>
 
+#include <chrono>
+
 namespace xtas::probe {
 
 qint64 instantiatedParameters(const ModelConfig &config)
@@ -115,6 +117,66 @@ std::vector<float> trainingDropout(const QString &masks, double p, int values, s
     const torch::Tensor y = masks == QLatin1String("fast") ? ml::fastDropout(x, p) : torch::dropout(x, p, true);
     const torch::Tensor flat = y.contiguous().view({-1});
     return std::vector<float>(flat.data_ptr<float>(), flat.data_ptr<float>() + flat.numel());
+}
+
+RecurrenceCheck fusedRecurrenceAgainstTorch(const ModelConfig &config, std::uint64_t seed, int batch, int frames)
+{
+    torch::manual_seed(seed);
+    ml::BilstmNet net(config);
+    net->train();
+    const torch::Tensor x = torch::randn({batch, config.featureDim, frames});
+    const torch::Tensor mask = torch::ones({batch, 1, frames});
+    const torch::Tensor weights = torch::randn({batch, config.classes, frames});
+    struct Pass {
+        torch::Tensor logits, inputGradient;
+        bool fused = false;
+        std::vector<torch::Tensor> parameterGradients;
+    };
+    const auto pass = [&](bool fused) {
+        net->setFusedRecurrence(fused);
+        net->zero_grad();
+        const torch::Tensor input = x.clone().requires_grad_(true);
+        Pass p;
+        p.logits = net->forward(input, mask).back();
+        p.fused = net->lastForwardWasFused();
+        (p.logits * weights).sum().backward();
+        p.logits = p.logits.detach();
+        p.inputGradient = input.grad().clone();
+        for (const torch::Tensor &w : net->parameters())
+            p.parameterGradients.push_back(w.grad().clone());
+        return p;
+    };
+    const Pass fused = pass(true);
+    const Pass reference = pass(false);
+    const auto relative = [](const torch::Tensor &a, const torch::Tensor &b) {
+        return (a - b).abs().max().item<double>() / std::max(1e-12, b.abs().max().item<double>());
+    };
+    RecurrenceCheck r;
+    r.fusedRan = fused.fused;
+    r.referenceRan = !reference.fused;
+    r.logits = relative(fused.logits, reference.logits);
+    r.inputGradient = relative(fused.inputGradient, reference.inputGradient);
+    for (std::size_t i = 0; i < fused.parameterGradients.size(); ++i)
+        r.parameterGradient = std::max(r.parameterGradient, relative(fused.parameterGradients[i], reference.parameterGradients[i]));
+    return r;
+}
+
+double bilstmStepSeconds(const ModelConfig &config, int frames, bool fused, int repeats)
+{
+    torch::manual_seed(1);
+    ml::BilstmNet net(config);
+    net->train();
+    net->setFusedRecurrence(fused);
+    const torch::Tensor x = torch::randn({1, config.featureDim, frames});
+    const torch::Tensor mask = torch::ones({1, 1, frames});
+    double best = 1e30;
+    for (int r = 0; r < repeats; ++r) {
+        net->zero_grad();
+        const auto start = std::chrono::steady_clock::now();
+        net->forward(x, mask).back().sum().backward();
+        best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    return best;
 }
 
 } // namespace xtas::probe

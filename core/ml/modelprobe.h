@@ -44,4 +44,19 @@ bool saveReferenceCase(const ModelConfig &config, std::uint64_t seed, const Floa
 // torch::manual_seed(seed): the output (each element 0 or 1 / (1 - p)).
 std::vector<float> trainingDropout(const QString &masks, double p, int values, std::uint64_t seed);
 
+// The BiLSTM's fused recurrence (ml/fusedlstm.h) against torch's LSTM on the same weights and
+// input, a batch of `batch` unpadded videos of `frames` frames, in training mode (use a config
+// without dropout: the two draw different masks): the largest absolute difference of the logits,
+// and of the gradients of the input and of all parameters (of a fixed random linear function of
+// the logits), each relative to the largest magnitude of torch's value.
+struct RecurrenceCheck {
+    double logits = 0, inputGradient = 0, parameterGradient = 0;
+    bool fusedRan = false, referenceRan = false; // each pass took the path it was meant to
+};
+RecurrenceCheck fusedRecurrenceAgainstTorch(const ModelConfig &config, std::uint64_t seed, int batch, int frames);
+
+// Seconds of one training step (forward, backward) of the BiLSTM on one video of `frames`
+// frames, fused or through torch's LSTM: the fastest of `repeats` (bench/bench_lstm).
+double bilstmStepSeconds(const ModelConfig &config, int frames, bool fused, int repeats);
+
 } // namespace xtas::probe
