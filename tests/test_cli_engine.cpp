@@ -276,6 +276,47 @@ private Q_SLOTS:
         QCOMPARE(testStreams, 2);
     }
 
+    // Without --model, xtas vlm reads each stream's logits with the temperature it was predicted
+    // with (predictions.json); with a --model that did not write them it warns and uses its own.
+    void vlmReadsEachStreamsTemperature()
+    {
+        const QString bundle = m_dir.filePath(QStringLiteral("vlmcal"));
+        QVERIFY(QDir().mkpath(bundle));
+        for (const QString &f : {QStringLiteral("model.json"), QStringLiteral("model.pt")})
+            QVERIFY(QFile::copy(m_bundle + QLatin1Char('/') + f, bundle + QLatin1Char('/') + f));
+        const Run cal = runXtas({QStringLiteral("calibrate"), QStringLiteral("--model"), bundle, QStringLiteral("--data"), m_data});
+        QVERIFY2(cal.code == 0, qPrintable(cal.err));
+        const double t = readJson(bundle + QStringLiteral("/model.json")).value(QStringLiteral("calibration")).toObject().value(QStringLiteral("temperature")).toDouble();
+        QVERIFY(t > 0 && std::abs(t - 1.0) > 1e-6);
+        const QString pred = m_dir.filePath(QStringLiteral("vlmcalpred"));
+        const Run p = runXtas({QStringLiteral("predict"), QStringLiteral("--model"), bundle, QStringLiteral("--data"), m_data,
+                               QStringLiteral("--split"), QStringLiteral("robot_test"), QStringLiteral("--out"), pred});
+        QVERIFY2(p.code == 0, qPrintable(p.err));
+        const auto vlm = [&](const QStringList &extra, const QString &out) {
+            return runXtas(QStringList{QStringLiteral("vlm"), QStringLiteral("--data"), m_data, QStringLiteral("--pred"), pred, QStringLiteral("--split"),
+                                       QStringLiteral("robot_test"), QStringLiteral("--endpoint"), QStringLiteral("simulate:accuracy=0.6"),
+                                       QStringLiteral("--out"), m_dir.filePath(out)} + extra);
+        };
+        const auto temperatures = [&](const QString &out) {
+            QList<double> ts;
+            for (const QJsonValue &v : readJson(m_dir.filePath(out) + QStringLiteral("/suggestions.json")).value(QStringLiteral("streams")).toArray())
+                ts.append(v.toObject().value(QStringLiteral("temperature")).toDouble(-1));
+            return ts;
+        };
+        const Run own = vlm({}, QStringLiteral("vlm-recorded"));
+        QVERIFY2(own.code == 0, qPrintable(own.err));
+        QVERIFY2(!own.err.contains(QStringLiteral("warning")), qPrintable(own.err));
+        QCOMPARE(temperatures(QStringLiteral("vlm-recorded")), QList<double>({t, t}));
+        const Run other = vlm({QStringLiteral("--model"), m_bundle}, QStringLiteral("vlm-other"));
+        QVERIFY2(other.code == 0, qPrintable(other.err));
+        QCOMPARE(other.err.count(QStringLiteral("warning:")), 2);
+        QVERIFY2(other.err.contains(QStringLiteral("was predicted by ") + bundle), qPrintable(other.err));
+        QCOMPARE(temperatures(QStringLiteral("vlm-other")), QList<double>({1.0, 1.0}));
+        const Run same = vlm({QStringLiteral("--model"), bundle}, QStringLiteral("vlm-same"));
+        QVERIFY2(same.code == 0 && !same.err.contains(QStringLiteral("warning")), qPrintable(same.err));
+        QCOMPARE(temperatures(QStringLiteral("vlm-same")), QList<double>({t, t}));
+    }
+
     void conformalFromPredictionFolders()
     {
         for (const QString &split : {QStringLiteral("robot_val"), QStringLiteral("robot_cal"), QStringLiteral("robot_test")})

@@ -6,6 +6,7 @@
 #include "data/finitecheck.h"
 #include "data/labelfile.h"
 #include "ml/modelbundle.h"
+#include "review/predictionsinfo.h"
 #include "uncertainty/conformal.h"
 #include "uncertainty/temperaturescaling.h"
 #include "vlm/vlmcorrection.h"
@@ -16,6 +17,39 @@
 #include <QJsonDocument>
 
 namespace xtas::cli {
+
+namespace {
+
+bool sameFolder(const QString &a, const QString &b)
+{
+    const auto canonical = [](const QString &p) {
+        const QString c = QFileInfo(p).canonicalFilePath();
+        return c.isEmpty() ? QDir::cleanPath(QFileInfo(p).absoluteFilePath()) : c;
+    };
+    return canonical(a) == canonical(b);
+}
+
+// The temperature a stream's logits are read with: --model's (its thresholds were fitted at it),
+// with a warning when the stream's predictions.json record names another bundle; without
+// --model, the one the stream was predicted with (review/predictionsinfo.h), 1 when none is
+// recorded.
+double temperatureFor(const QString &predDir, const QString &stream, const QString &modelFolder, double modelTemperature)
+{
+    const QJsonObject record = predictionRecord(predDir, stream);
+    const QString by = record.value(QStringLiteral("bundle")).toString();
+    if (!modelFolder.isEmpty()) {
+        if (!by.isEmpty() && !sameFolder(by, modelFolder))
+            err() << QStringLiteral("xtas vlm: warning: %1 was predicted by %2, not by --model %3; its confidences and sets use --model's "
+                                    "temperature (%4) and thresholds\n")
+                         .arg(stream, by, modelFolder)
+                         .arg(modelTemperature);
+        return modelTemperature;
+    }
+    const double t = record.value(QStringLiteral("temperature")).toDouble(1.0);
+    return t > 0 ? t : 1.0;
+}
+
+} // namespace
 
 int runVlm(const QStringList &args)
 {
@@ -30,7 +64,8 @@ int runVlm(const QStringList &args)
     const QList<QCommandLineOption> options{
         {QStringLiteral("data"), QStringLiteral("Dataset folder (videos, labels)."), QStringLiteral("DS")},
         {QStringLiteral("pred"), QStringLiteral("Prediction folder of xtas predict (<stream>.txt, .logits.npy)."), QStringLiteral("DIR")},
-        {QStringLiteral("model"), QStringLiteral("Bundle with the temperature and conformal thresholds (xtas calibrate)."), QStringLiteral("BUNDLE")},
+        {QStringLiteral("model"), QStringLiteral("Bundle with the temperature and conformal thresholds (xtas calibrate); without it each\n"
+                                                 "stream's logits are read with the temperature its predictions.json record gives."), QStringLiteral("BUNDLE")},
         {QStringLiteral("split"), QStringLiteral("Split whose streams to correct."), QStringLiteral("S")},
         {QStringLiteral("endpoint"), QStringLiteral("http(s)://host:port/v1, or simulate:accuracy=A[,seed=N]."), QStringLiteral("URL")},
         {QStringLiteral("vlm-model"), QStringLiteral("Model name the server knows (e.g. Qwen/Qwen2-VL-7B-Instruct)."), QStringLiteral("NAME")},
@@ -82,12 +117,14 @@ int runVlm(const QStringList &args)
     // Temperature and conformal thresholds from the bundle, when given.
     double temperature = 1.0;
     std::optional<ConformalThresholds> thresholds;
+    QString modelFolder;
     if (parser.isSet(QStringLiteral("model"))) {
         auto bundle = ModelBundle::read(parser.value(QStringLiteral("model")));
         if (!bundle) {
             err() << "xtas vlm: " << bundle.error() << "\n";
             return 1;
         }
+        modelFolder = bundle->folder;
         temperature = bundle->calibration.value(QStringLiteral("temperature")).toDouble(1.0);
         if (bundle->calibration.contains(QStringLiteral("conformal"))) {
             auto t = ConformalThresholds::fromJson(bundle->calibration.value(QStringLiteral("conformal")).toObject(), ds->vocabulary.size(), bundle->jsonPath());
@@ -127,6 +164,7 @@ int runVlm(const QStringList &args)
             return 1;
         }
         s.prediction = *labels;
+        std::optional<double> streamTemperature;
         const QString logitsPath = pred.filePath(info.name + QStringLiteral(".logits.npy"));
         if (QFileInfo::exists(logitsPath)) {
             auto logits = readFiniteMatrix(logitsPath, QStringLiteral("logits"), QStringLiteral("class"));
@@ -134,7 +172,8 @@ int runVlm(const QStringList &args)
                 err() << "xtas vlm: " << (logits ? QStringLiteral("%1: not %2 x %3 logits").arg(logitsPath).arg(ds->vocabulary.size()).arg(s.prediction.size()) : logits.error()) << "\n";
                 return 1;
             }
-            const FloatMatrix probs = softmaxColumns(*logits, temperature);
+            streamTemperature = temperatureFor(pred.path(), info.name, modelFolder, temperature);
+            const FloatMatrix probs = softmaxColumns(*logits, *streamTemperature);
             s.confidence = frameConfidence(probs);
             if (thresholds)
                 s.sets = predictionSets(probs, *thresholds, ConformalMethod::Global);
@@ -156,7 +195,9 @@ int runVlm(const QStringList &args)
             err() << "xtas vlm: " << ok.error() << "\n";
             return 1;
         }
-        const QJsonObject j = result->toJson(ds->vocabulary);
+        QJsonObject j = result->toJson(ds->vocabulary);
+        if (streamTemperature)
+            j.insert(QStringLiteral("temperature"), *streamTemperature);
         streams.append(j);
         totalQueries += result->queries;
         totalAccepted += j.value(QStringLiteral("accepted")).toInt();
@@ -173,11 +214,12 @@ int runVlm(const QStringList &args)
         err().flush();
     }
     const bool simulated = !(*backend)->needsImages();
-    const QJsonObject report{{QStringLiteral("backend"), (*backend)->describe()},
-                             {QStringLiteral("simulated"), simulated},
-                             {QStringLiteral("rule"), acceptRuleName(correction.rule)},
-                             {QStringLiteral("temperature"), temperature},
-                             {QStringLiteral("streams"), streams}};
+    QJsonObject report{{QStringLiteral("backend"), (*backend)->describe()},
+                       {QStringLiteral("simulated"), simulated},
+                       {QStringLiteral("rule"), acceptRuleName(correction.rule)},
+                       {QStringLiteral("streams"), streams}};
+    if (!modelFolder.isEmpty())
+        report.insert(QStringLiteral("temperature"), temperature); // else per stream
     if (auto ok = writeFileAtomically(outDir.filePath(QStringLiteral("suggestions.json")), QJsonDocument(report).toJson()); !ok) {
         err() << "xtas vlm: " << ok.error() << "\n";
         return 1;
