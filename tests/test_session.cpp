@@ -5,6 +5,7 @@
 #include "data/npy.h"
 #include "jobs/jobqueue.h"
 #include "jobs/threadjob.h"
+#include "review/predictionsinfo.h"
 #include "session/workbenchsession.h"
 #include "testutil.h"
 
@@ -249,6 +250,35 @@ private Q_SLOTS:
             for (int c = 0; c < o->classes; ++c)
                 QVERIFY(std::abs(o->probability(c, t) - kept.probability(c, t)) < 1e-5f);
         QVERIFY(!again.overlay(kOther));
+    }
+
+    // A stream whose kept files cannot all be rewritten loses its old record: the temperature
+    // another writer recorded must not pass for the files the workbench half replaced.
+    void keptPredictionsThatFailHalfwayKeepNoOldRecord()
+    {
+        WorkbenchSession session;
+        QVERIFY(session.openDataset(m_data));
+        const QString folder = WorkbenchSession::keptPredictionsFolder(m_data);
+        QVERIFY(recordPredictions(folder, {kStream, kOther}, QJsonObject{{QStringLiteral("temperature"), 2.0}}));
+        // Its logits cannot be written: a folder stands where the file goes.
+        QVERIFY(QDir().mkpath(QDir(folder).filePath(kStream + QStringLiteral(".logits.npy"))));
+        const int frames = int(session.dataset().loadLabels(session.dataset().find(kStream))->size());
+        StreamOverlay o;
+        o.stream = kStream;
+        o.prediction.assign(std::size_t(frames), 1);
+        FloatMatrix probs(session.dataset().vocabulary.size(), frames);
+        for (int t = 0; t < frames; ++t)
+            for (int c = 0; c < probs.rows(); ++c)
+                probs.set(c, t, 1.0f / float(probs.rows()));
+        o.setProbabilities(probs);
+        QStringList problems;
+        connect(&session, &WorkbenchSession::problem, this, [&](const QString &p) { problems << p; });
+        session.setOverlays({o}, true);
+        QVERIFY(session.overlay(kStream)); // shown all the same
+        QCOMPARE(problems.size(), 1);
+        QVERIFY2(problems[0].contains(kStream), qPrintable(problems[0]));
+        QVERIFY(predictionRecord(folder, kStream).isEmpty());
+        QCOMPARE(predictionRecord(folder, kOther).value(QStringLiteral("temperature")).toDouble(), 2.0); // untouched
     }
 
     // Another dataset: the jobs started for this one are cancelled, its results would be dropped

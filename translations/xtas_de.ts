@@ -2104,5 +2104,9 @@ Sie gehören zu diesem Datensatz. Abbrechen? (Ein abgebrochenes Training behält
             <numerusform>%n VLM-Vorschläge übernehmen (%1)</numerusform>
         </translation>
     </message>
+    <message>
+        <source>The predictions are shown but not kept: %1</source>
+        <translation>Die Vorhersagen werden angezeigt, aber nicht aufbewahrt: %1</translation>
+    </message>
 </context>
 </TS>

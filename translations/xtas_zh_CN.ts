@@ -2095,5 +2095,9 @@ They belong to this dataset. Cancel them? (A cancelled training run keeps its la
             <numerusform>接受 %n 条 VLM 建议（%1）</numerusform>
         </translation>
     </message>
+    <message>
+        <source>The predictions are shown but not kept: %1</source>
+        <translation>预测已显示但未保存：%1</translation>
+    </message>
 </context>
 </TS>

@@ -2,6 +2,7 @@
 
 #include "annotation/segmentedits.h"
 #include "jobs/jobqueue.h"
+#include "review/predictionsinfo.h"
 
 #include <QDateTime>
 #include <QDir>
@@ -210,8 +211,18 @@ void WorkbenchSession::setOverlays(std::vector<StreamOverlay> overlays, bool kee
     if (overlays.empty())
         return;
     QStringList streams, kept;
+    bool keepable = keep;
+    if (keep) { // no old record may pass for files rewritten below should the writing stop halfway
+        QStringList replaced;
+        for (const StreamOverlay &o : overlays)
+            replaced << o.stream;
+        if (auto ok = forgetPredictions(keptPredictionsFolder(m_dataset.root), replaced); !ok) {
+            Q_EMIT problem(tr("The predictions are shown but not kept: %1").arg(ok.error()));
+            keepable = false;
+        }
+    }
     for (StreamOverlay &o : overlays) {
-        if (keep) {
+        if (keepable) {
             if (auto ok = saveStreamOverlay(keptPredictionsFolder(m_dataset.root), o, m_dataset.vocabulary); !ok)
                 Q_EMIT problem(tr("The prediction of %1 is shown but not kept: %2").arg(o.stream, ok.error()));
             else
