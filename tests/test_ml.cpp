@@ -237,19 +237,23 @@ private Q_SLOTS:
     }
 
     // The BiLSTM's fused recurrence and hand-written backward through time against torch's LSTM:
-    // logits and every gradient, at batch 1 (training) and 3, on 1 frame (no recurrence), a few
-    // and many, with 1 and 2 layers and at the paper's size.
+    // logits and every gradient in training, logits in inference (in chunks of 1024 frames), at
+    // batch 1 (training) and more, on 1 frame (no recurrence), a few and many, with 1 and 2
+    // layers, with dropout between the layers, and at the paper's size.
     void fusedRecurrenceEqualsTorch_data()
     {
         QTest::addColumn<int>("layers");
         QTest::addColumn<int>("hidden");
         QTest::addColumn<int>("batch");
         QTest::addColumn<int>("frames");
-        QTest::newRow("one frame") << 2 << 16 << 1 << 1;
-        QTest::newRow("one layer") << 1 << 16 << 1 << 9;
-        QTest::newRow("batch of 3") << 2 << 16 << 3 << 40;
-        QTest::newRow("long") << 2 << 16 << 1 << 600;
-        QTest::newRow("paper size") << 2 << 256 << 1 << 150;
+        QTest::addColumn<double>("dropout");
+        QTest::newRow("one frame") << 2 << 16 << 1 << 1 << 0.0;
+        QTest::newRow("one layer") << 1 << 16 << 1 << 9 << 0.0;
+        QTest::newRow("batch of 3") << 2 << 16 << 3 << 40 << 0.0;
+        QTest::newRow("long") << 2 << 16 << 1 << 600 << 0.0;
+        QTest::newRow("dropout") << 2 << 16 << 1 << 300 << 0.5;
+        QTest::newRow("chunked inference") << 2 << 16 << 2 << 2500 << 0.0;
+        QTest::newRow("paper size") << 2 << 256 << 1 << 150 << 0.5;
     }
     void fusedRecurrenceEqualsTorch()
     {
@@ -257,18 +261,21 @@ private Q_SLOTS:
         QFETCH(int, hidden);
         QFETCH(int, batch);
         QFETCH(int, frames);
+        QFETCH(double, dropout);
         ModelConfig c = tiny(QStringLiteral("bilstm"));
         c.layersPG = layers;
         c.featureMaps = hidden;
-        c.dropout = 0; // the two paths would draw different masks
+        c.dropout = dropout;
         const probe::RecurrenceCheck r = probe::fusedRecurrenceAgainstTorch(c, 17, batch, frames);
         QVERIFY(r.fusedRan && r.referenceRan);
-        const QString what = QStringLiteral("logits %1, input gradient %2, parameter gradients %3")
+        const QString what = QStringLiteral("logits %1, input gradient %2, parameter gradients %3, inference %4")
                                  .arg(r.logits)
                                  .arg(r.inputGradient)
-                                 .arg(r.parameterGradient);
+                                 .arg(r.parameterGradient)
+                                 .arg(r.inferenceLogits);
         qInfo("%s", qPrintable(what));
-        QVERIFY2(r.logits < 1e-5 && r.inputGradient < 1e-4 && r.parameterGradient < 1e-4, qPrintable(what));
+        QVERIFY2(r.logits < 1e-5 && r.inputGradient < 1e-4 && r.parameterGradient < 1e-4 && r.inferenceLogits < 1e-5, qPrintable(what));
+        QVERIFY(r.inputGradientIrrelevant);
     }
 
     void paddedBatchEqualsOneByOne_data()

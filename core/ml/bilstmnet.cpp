@@ -23,15 +23,18 @@ std::vector<torch::Tensor> BilstmNetImpl::forward(const torch::Tensor &features,
     const torch::Tensor x = (features * mask).transpose(1, 2); // (B, T, D)
     const torch::Tensor lengths = mask.sum({1, 2}).to(torch::kCPU, torch::kLong);
     torch::Tensor out;
-    m_lastFused = false;
+    bool fused = false;
     if (lengths.eq(T).all().item<bool>()) {
-        const bool fusable = m_fused && T > 0 && x.device().is_cpu() && x.scalar_type() == torch::kFloat;
-        m_lastFused = fusable;
+        const torch::Tensor w = m_lstm->all_weights().front(); // a copy: all_weights() is a temporary
+        const bool fusable = m_fused && T > 0 && x.device().is_cpu() && x.scalar_type() == torch::kFloat && w.device().is_cpu() &&
+                             w.scalar_type() == torch::kFloat;
+        fused = fusable;
         out = fusable ? fusedLstm(x) : std::get<0>(m_lstm->forward(x));
     } else {
         const rnn::PackedSequence packed = rnn::pack_padded_sequence(x, lengths, /*batch_first=*/true, /*enforce_sorted=*/false);
         out = std::get<0>(rnn::pad_packed_sequence(std::get<0>(m_lstm->forward_with_packed_input(packed)), true, 0.0, T));
     }
+    m_lastFused.store(fused, std::memory_order_relaxed);
     const torch::Tensor logits = m_classifier(m_dropout(out)).transpose(1, 2); // (B, C, T)
     return {logits * mask};
 }

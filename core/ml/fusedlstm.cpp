@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <vector>
 
 namespace xtas::ml {
@@ -14,10 +15,29 @@ using ConstRowMap = Eigen::Map<const RowMatrix>;
 using ArrayMap = Eigen::Map<Eigen::ArrayXf>;
 using ConstArrayMap = Eigen::Map<const Eigen::ArrayXf>;
 
-// One direction's buffers, time-major so that a step's rows of the whole batch are contiguous.
+// Frames whose input projections an inference pass computes at a time: enough for one large
+// matrix product, few enough that a 100k-frame stream needs no (T, B, 4H) buffer.
+constexpr std::int64_t kInferenceChunk = 1024;
+
+// One step of one sequence: `gates` (4H) holds the input projection; it becomes the activated
+// gates i, f, g, o, and c = f c_prev + i g, tc = tanh(c), h = o tc are written.
+void activate(float *gates, const float *cPrev, float *c, float *tc, float *h, std::int64_t H)
+{
+    ArrayMap(gates, 2 * H) = ArrayMap(gates, 2 * H).logistic(); // i, f
+    ArrayMap(gates + 2 * H, H) = ArrayMap(gates + 2 * H, H).tanh();
+    ArrayMap(gates + 3 * H, H) = ArrayMap(gates + 3 * H, H).logistic();
+    ArrayMap cell(c, H);
+    cell = ArrayMap(gates + H, H) * ConstArrayMap(cPrev, H) + ArrayMap(gates, H) * ArrayMap(gates + 2 * H, H);
+    ArrayMap(tc, H) = cell.tanh();
+    ArrayMap(h, H) = ArrayMap(gates + 3 * H, H) * ArrayMap(tc, H);
+}
+
+// One direction of a training pass, time-major so that a step's rows of the whole batch are
+// contiguous. Every buffer is allocated before the directions run in parallel: ATen operations
+// must not run inside at::parallel_for.
 struct Direction {
     bool reverse = false;
-    torch::Tensor wIh, wHh;  // contiguous copies (or the parameters themselves)
+    torch::Tensor wIh, wHh;  // the parameters (contiguous)
     torch::Tensor gates;     // (T, B, 4H): input projections, then the activated gates i, f, g, o
     torch::Tensor cells;     // (T, B, H)
     torch::Tensor tanhCells; // (T, B, H)
@@ -33,13 +53,13 @@ Direction project(const torch::Tensor &xTimeMajor, const LstmDirectionWeights &w
     const std::int64_t H = d.wHh.size(1);
     // The input half of every gate for all frames at once: one large matrix product.
     d.gates = torch::addmm(w.bIh + w.bHh, xTimeMajor, d.wIh.t()).view({T, B, 4 * H}).contiguous();
-    d.cells = torch::empty({T, B, H});
-    d.tanhCells = torch::empty({T, B, H});
-    d.hidden = torch::empty({T, B, H});
+    d.cells = torch::empty({T, B, H}, xTimeMajor.options());
+    d.tanhCells = torch::empty({T, B, H}, xTimeMajor.options());
+    d.hidden = torch::empty({T, B, H}, xTimeMajor.options());
     return d;
 }
 
-// The recurrence: gates += h_prev W_hh^T, activations, c = f c_prev + i g, h = o tanh(c).
+// The recurrence over the whole sequence: gates += h_prev W_hh^T, then activate().
 void recur(Direction &d)
 {
     const std::int64_t T = d.gates.size(0), B = d.gates.size(1), H = d.wHh.size(1);
@@ -58,28 +78,19 @@ void recur(Direction &d)
         float *c = cells + t * B * H;
         float *tc = tanhCells + t * B * H;
         float *h = hidden + t * B * H;
-        for (std::int64_t b = 0; b < B; ++b) {
-            float *gb = g + b * 4 * H;
-            ArrayMap(gb, 2 * H) = ArrayMap(gb, 2 * H).logistic(); // i, f
-            ArrayMap(gb + 2 * H, H) = ArrayMap(gb + 2 * H, H).tanh();
-            ArrayMap(gb + 3 * H, H) = ArrayMap(gb + 3 * H, H).logistic();
-            ArrayMap cb(c + b * H, H);
-            cb = ArrayMap(gb + H, H) * ConstArrayMap(cPrev + b * H, H) + ArrayMap(gb, H) * ArrayMap(gb + 2 * H, H);
-            ArrayMap(tc + b * H, H) = cb.tanh();
-            ArrayMap(h + b * H, H) = ArrayMap(gb + 3 * H, H) * ArrayMap(tc + b * H, H);
-        }
+        for (std::int64_t b = 0; b < B; ++b)
+            activate(g + b * 4 * H, cPrev + b * H, c + b * H, tc + b * H, h + b * H, H);
         hPrev = h;
         cPrev = c;
     }
 }
 
 // Backward through time: from the gradient of every hidden state (T, B, H) to the gradient of
-// every gate's pre-activation (T, B, 4H), in the reverse of the order the recurrence ran.
-torch::Tensor recurBackward(const Direction &d, const torch::Tensor &gradHidden)
+// every gate's pre-activation (`gradGates`, T x B x 4H), in the reverse of the recurrence's order.
+void recurBackward(const Direction &d, const torch::Tensor &gradHidden, torch::Tensor &gradGates)
 {
     const std::int64_t T = d.gates.size(0), B = d.gates.size(1), H = d.wHh.size(1);
     const ConstRowMap w(d.wHh.data_ptr<float>(), 4 * H, H);
-    torch::Tensor gradGates = torch::empty({T, B, 4 * H});
     const float *gates = d.gates.data_ptr<float>();
     const float *cells = d.cells.data_ptr<float>();
     const float *tanhCells = d.tanhCells.data_ptr<float>();
@@ -111,7 +122,6 @@ torch::Tensor recurBackward(const Direction &d, const torch::Tensor &gradHidden)
         }
         RowMap(dhNext.data(), B, H).noalias() = ConstRowMap(dg, B, 4 * H) * w;
     }
-    return gradGates;
 }
 
 // Runs f(direction) for both directions, on two threads when torch has them.
@@ -136,40 +146,36 @@ public:
         Direction dirs[2] = {project(xTimeMajor, {wIhF, wHhF, bIhF, bHhF}, false, T, B),
                              project(xTimeMajor, {wIhR, wHhR, bIhR, bHhR}, true, T, B)};
         bothDirections([&](int k) { recur(dirs[k]); });
-        ctx->saved_data["x"] = xTimeMajor.contiguous(); // made inside forward: no autograd history
-        for (int k = 0; k < 2; ++k) {
-            const std::string p = k == 0 ? "f_" : "r_";
-            ctx->saved_data[p + "wIh"] = dirs[k].wIh;
-            ctx->saved_data[p + "wHh"] = dirs[k].wHh;
-            ctx->saved_data[p + "gates"] = dirs[k].gates;
-            ctx->saved_data[p + "cells"] = dirs[k].cells;
-            ctx->saved_data[p + "tanhCells"] = dirs[k].tanhCells;
-            ctx->saved_data[p + "hidden"] = dirs[k].hidden;
-        }
-        ctx->saved_data["B"] = B;
-        return torch::cat({dirs[0].hidden, dirs[1].hidden}, 2).transpose(0, 1).contiguous();
+        // Saved variables, not saved_data: an input changed in place before backward is an
+        // error, and everything is released once backward has run.
+        ctx->save_for_backward({x, dirs[0].wIh, dirs[0].wHh, dirs[1].wIh, dirs[1].wHh, dirs[0].gates, dirs[0].cells,
+                                dirs[0].tanhCells, dirs[0].hidden, dirs[1].gates, dirs[1].cells, dirs[1].tanhCells, dirs[1].hidden});
+        // A fresh (B, T, 2H) tensor, never a view (at batch 1 the transpose alone would be one).
+        return torch::cat({dirs[0].hidden, dirs[1].hidden}, 2).transpose(0, 1).clone(at::MemoryFormat::Contiguous);
     }
 
     static torch::autograd::variable_list backward(torch::autograd::AutogradContext *ctx, torch::autograd::variable_list grads)
     {
-        const torch::Tensor xTimeMajor = ctx->saved_data["x"].toTensor();
-        const std::int64_t B = ctx->saved_data["B"].toInt();
+        TORCH_CHECK(!torch::GradMode::is_enabled(), "fused LSTM: no double backward (create_graph)");
+        const torch::autograd::variable_list saved = ctx->get_saved_variables();
+        const torch::Tensor &x = saved[0];
+        const std::int64_t B = x.size(0), T = x.size(1), D = x.size(2);
+        const torch::Tensor xTimeMajor = x.transpose(0, 1).reshape({T * B, D});
         Direction dirs[2];
         for (int k = 0; k < 2; ++k) {
-            const std::string p = k == 0 ? "f_" : "r_";
             dirs[k].reverse = k == 1;
-            dirs[k].wIh = ctx->saved_data[p + "wIh"].toTensor();
-            dirs[k].wHh = ctx->saved_data[p + "wHh"].toTensor();
-            dirs[k].gates = ctx->saved_data[p + "gates"].toTensor();
-            dirs[k].cells = ctx->saved_data[p + "cells"].toTensor();
-            dirs[k].tanhCells = ctx->saved_data[p + "tanhCells"].toTensor();
-            dirs[k].hidden = ctx->saved_data[p + "hidden"].toTensor();
+            dirs[k].wIh = saved[std::size_t(1 + 2 * k)];
+            dirs[k].wHh = saved[std::size_t(2 + 2 * k)];
+            dirs[k].gates = saved[std::size_t(5 + 4 * k)];
+            dirs[k].cells = saved[std::size_t(6 + 4 * k)];
+            dirs[k].tanhCells = saved[std::size_t(7 + 4 * k)];
+            dirs[k].hidden = saved[std::size_t(8 + 4 * k)];
         }
-        const std::int64_t T = dirs[0].gates.size(0), H = dirs[0].wHh.size(1);
+        const std::int64_t H = dirs[0].wHh.size(1);
         const torch::Tensor gradOut = grads[0].transpose(0, 1); // (T, B, 2H)
         const torch::Tensor gradHidden[2] = {gradOut.slice(2, 0, H).contiguous(), gradOut.slice(2, H, 2 * H).contiguous()};
-        torch::Tensor gradGates[2];
-        bothDirections([&](int k) { gradGates[k] = recurBackward(dirs[k], gradHidden[k]); });
+        torch::Tensor gradGates[2] = {torch::empty({T, B, 4 * H}, x.options()), torch::empty({T, B, 4 * H}, x.options())};
+        bothDirections([&](int k) { recurBackward(dirs[k], gradHidden[k], gradGates[k]); });
 
         torch::autograd::variable_list out(9);
         torch::Tensor gradX;
@@ -177,7 +183,7 @@ public:
             const Direction &d = dirs[k];
             const torch::Tensor dG = gradGates[k].view({T * B, 4 * H});
             // The hidden state each step started from: zero at the direction's first frame.
-            const torch::Tensor zero = torch::zeros({1, B, H});
+            const torch::Tensor zero = torch::zeros({1, B, H}, x.options());
             const torch::Tensor hPrev = d.reverse ? torch::cat({d.hidden.slice(0, 1, T), zero}) : torch::cat({zero, d.hidden.slice(0, 0, T - 1)});
             const torch::Tensor dBias = dG.sum(0);
             out[std::size_t(1 + 4 * k)] = dG.t().mm(xTimeMajor);
@@ -190,17 +196,80 @@ public:
             }
         }
         if (gradX.defined())
-            out[0] = gradX.view({T, B, xTimeMajor.size(1)}).transpose(0, 1);
+            out[0] = gradX.view({T, B, D}).transpose(0, 1);
         return out;
     }
 };
+
+// Without gradients: no per-frame buffers. Each direction projects kInferenceChunk frames at a
+// time (in its own order) and writes its hidden states straight into its half of the output.
+torch::Tensor inferenceLayer(const torch::Tensor &x, const LstmDirectionWeights &forward, const LstmDirectionWeights &reverse)
+{
+    const std::int64_t B = x.size(0), T = x.size(1), H = forward.wHh.size(1);
+    const LstmDirectionWeights *weights[2] = {&forward, &reverse};
+    const torch::Tensor wHh[2] = {forward.wHh.contiguous(), reverse.wHh.contiguous()};
+    const torch::Tensor bias[2] = {forward.bIh + forward.bHh, reverse.bIh + reverse.bHh};
+    const std::int64_t chunks = (T + kInferenceChunk - 1) / kInferenceChunk;
+    torch::Tensor out = torch::empty({B, T, 2 * H}, x.options());
+    float *o = out.data_ptr<float>();
+    // Per direction: its state (h, c) carried from chunk to chunk, and scratch for one step.
+    std::vector<float> state[2][2];
+    for (auto &s : state)
+        for (auto &v : s)
+            v.assign(std::size_t(B * H), 0.0f);
+    std::vector<float> scratch[2];
+    for (auto &s : scratch)
+        s.assign(std::size_t(B * 3 * H), 0.0f); // c, tanh(c), h of the step
+    for (std::int64_t n = 0; n < chunks; ++n) {
+        // Chunk n of each direction in its own order: the reverse one starts at the end.
+        torch::Tensor gates[2];
+        std::int64_t first[2], frames[2];
+        for (int k = 0; k < 2; ++k) {
+            const std::int64_t a = k == 0 ? n * kInferenceChunk : std::max<std::int64_t>(0, T - (n + 1) * kInferenceChunk);
+            const std::int64_t b = k == 0 ? std::min(T, (n + 1) * kInferenceChunk) : T - n * kInferenceChunk;
+            first[k] = a;
+            frames[k] = b - a;
+            const torch::Tensor xs = x.slice(1, a, b).transpose(0, 1).reshape({frames[k] * B, x.size(2)});
+            gates[k] = torch::addmm(bias[k], xs, weights[k]->wIh.t()).view({frames[k], B, 4 * H}).contiguous();
+        }
+        bothDirections([&](int k) {
+            const ConstRowMap w(wHh[k].data_ptr<float>(), 4 * H, H);
+            float *g = gates[k].data_ptr<float>();
+            std::vector<float> &h = state[k][0], &c = state[k][1];
+            float *cNew = scratch[k].data(), *tc = cNew + B * H, *hNew = tc + B * H;
+            for (std::int64_t s = 0; s < frames[k]; ++s) {
+                const std::int64_t local = k == 0 ? s : frames[k] - 1 - s;
+                float *gt = g + local * B * 4 * H;
+                RowMap(gt, B, 4 * H).noalias() += ConstRowMap(h.data(), B, H) * w.transpose();
+                for (std::int64_t b = 0; b < B; ++b) {
+                    activate(gt + b * 4 * H, c.data() + b * H, cNew + b * H, tc + b * H, hNew + b * H, H);
+                    std::copy(hNew + b * H, hNew + (b + 1) * H, o + (b * T + first[k] + local) * 2 * H + k * H);
+                }
+                std::copy(cNew, cNew + B * H, c.begin());
+                std::copy(hNew, hNew + B * H, h.begin());
+            }
+        });
+    }
+    return out;
+}
+
+bool anyRequiresGrad(const torch::Tensor &x, const LstmDirectionWeights &f, const LstmDirectionWeights &r)
+{
+    for (const torch::Tensor *t : {&x, &f.wIh, &f.wHh, &f.bIh, &f.bHh, &r.wIh, &r.wHh, &r.bIh, &r.bHh})
+        if (t->requires_grad())
+            return true;
+    return false;
+}
 
 } // namespace
 
 torch::Tensor fusedBidirectionalLstmLayer(const torch::Tensor &x, const LstmDirectionWeights &forward, const LstmDirectionWeights &reverse)
 {
     TORCH_CHECK(x.dim() == 3 && x.size(1) > 0, "fused LSTM: input must be (B, T, D) with T > 0");
-    TORCH_CHECK(x.device().is_cpu() && x.scalar_type() == torch::kFloat, "fused LSTM: input must be float32 on the CPU");
+    for (const torch::Tensor *t : {&x, &forward.wIh, &forward.wHh, &reverse.wIh, &reverse.wHh})
+        TORCH_CHECK(t->device().is_cpu() && t->scalar_type() == torch::kFloat, "fused LSTM: input and weights must be float32 on the CPU");
+    if (!torch::GradMode::is_enabled() || !anyRequiresGrad(x, forward, reverse))
+        return inferenceLayer(x.contiguous(), forward, reverse);
     return FusedBiLstm::apply(x, forward.wIh, forward.wHh, forward.bIh, forward.bHh, reverse.wIh, reverse.wHh, reverse.bIh, reverse.bHh);
 }
 

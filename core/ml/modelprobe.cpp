@@ -123,7 +123,6 @@ RecurrenceCheck fusedRecurrenceAgainstTorch(const ModelConfig &config, std::uint
 {
     torch::manual_seed(seed);
     ml::BilstmNet net(config);
-    net->train();
     const torch::Tensor x = torch::randn({batch, config.featureDim, frames});
     const torch::Tensor mask = torch::ones({batch, 1, frames});
     const torch::Tensor weights = torch::randn({batch, config.classes, frames});
@@ -132,32 +131,50 @@ RecurrenceCheck fusedRecurrenceAgainstTorch(const ModelConfig &config, std::uint
         bool fused = false;
         std::vector<torch::Tensor> parameterGradients;
     };
-    const auto pass = [&](bool fused) {
+    // A training pass; the same seed before each, so that dropout draws the same masks where
+    // both paths apply it to the same tensors in the same order.
+    const auto pass = [&](bool fused, bool inputGradient) {
+        net->train();
         net->setFusedRecurrence(fused);
         net->zero_grad();
-        const torch::Tensor input = x.clone().requires_grad_(true);
+        torch::manual_seed(seed + 1);
+        const torch::Tensor input = x.clone().requires_grad_(inputGradient);
         Pass p;
         p.logits = net->forward(input, mask).back();
         p.fused = net->lastForwardWasFused();
         (p.logits * weights).sum().backward();
         p.logits = p.logits.detach();
-        p.inputGradient = input.grad().clone();
+        if (inputGradient)
+            p.inputGradient = input.grad().clone();
         for (const torch::Tensor &w : net->parameters())
             p.parameterGradients.push_back(w.grad().clone());
         return p;
     };
-    const Pass fused = pass(true);
-    const Pass reference = pass(false);
+    const auto evaluation = [&](bool fused) {
+        torch::InferenceMode guard;
+        net->eval();
+        net->setFusedRecurrence(fused);
+        return net->forward(x, mask).back().clone();
+    };
+    const Pass fused = pass(true, true);
+    const Pass noInputGradient = pass(true, false);
+    const Pass reference = pass(false, true);
+    const torch::Tensor fusedEval = evaluation(true), referenceEval = evaluation(false);
+
     const auto relative = [](const torch::Tensor &a, const torch::Tensor &b) {
         return (a - b).abs().max().item<double>() / std::max(1e-12, b.abs().max().item<double>());
     };
     RecurrenceCheck r;
-    r.fusedRan = fused.fused;
+    r.fusedRan = fused.fused && noInputGradient.fused;
     r.referenceRan = !reference.fused;
     r.logits = relative(fused.logits, reference.logits);
     r.inputGradient = relative(fused.inputGradient, reference.inputGradient);
-    for (std::size_t i = 0; i < fused.parameterGradients.size(); ++i)
+    r.inferenceLogits = relative(fusedEval, referenceEval);
+    r.inputGradientIrrelevant = noInputGradient.logits.equal(fused.logits);
+    for (std::size_t i = 0; i < fused.parameterGradients.size(); ++i) {
         r.parameterGradient = std::max(r.parameterGradient, relative(fused.parameterGradients[i], reference.parameterGradients[i]));
+        r.inputGradientIrrelevant = r.inputGradientIrrelevant && noInputGradient.parameterGradients[i].equal(fused.parameterGradients[i]);
+    }
     return r;
 }
 

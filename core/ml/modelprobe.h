@@ -45,13 +45,16 @@ bool saveReferenceCase(const ModelConfig &config, std::uint64_t seed, const Floa
 std::vector<float> trainingDropout(const QString &masks, double p, int values, std::uint64_t seed);
 
 // The BiLSTM's fused recurrence (ml/fusedlstm.h) against torch's LSTM on the same weights and
-// input, a batch of `batch` unpadded videos of `frames` frames, in training mode (use a config
-// without dropout: the two draw different masks): the largest absolute difference of the logits,
-// and of the gradients of the input and of all parameters (of a fixed random linear function of
-// the logits), each relative to the largest magnitude of torch's value.
+// input, a batch of `batch` unpadded videos of `frames` frames, in training mode with the same
+// seed before each pass (dropout then draws the same masks at batch 1) and in inference: the
+// largest absolute differences of the logits, and of the gradients of the input and of all
+// parameters (of a fixed random linear function of the logits), each relative to the largest
+// magnitude of torch's value. Also whether the fused pass gives the same logits and parameter
+// gradients without a gradient for the input (the first layer's case in training).
 struct RecurrenceCheck {
-    double logits = 0, inputGradient = 0, parameterGradient = 0;
+    double logits = 0, inputGradient = 0, parameterGradient = 0, inferenceLogits = 0;
     bool fusedRan = false, referenceRan = false; // each pass took the path it was meant to
+    bool inputGradientIrrelevant = false;
 };
 RecurrenceCheck fusedRecurrenceAgainstTorch(const ModelConfig &config, std::uint64_t seed, int batch, int frames);
 
