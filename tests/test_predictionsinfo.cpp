@@ -72,6 +72,29 @@ private Q_SLOTS:
         QCOMPARE(predictionRecord(dir.path(), QStringLiteral("b")).value(QStringLiteral("bundle")).toString(), QStringLiteral("new"));
     }
 
+    // One read of the folder answers for every stream as predictionRecord does, in both layouts,
+    // and is a snapshot: a later write does not change what was read.
+    void oneReadServesEveryStream()
+    {
+        QTemporaryDir dir;
+        const QString pred = dir.filePath(QStringLiteral("pred"));
+        QVERIFY(recordPredictions(pred, {QStringLiteral("a"), QStringLiteral("b")}, record(QStringLiteral("m1"), 0.8)).ok());
+        QVERIFY(recordPredictions(pred, {QStringLiteral("b")}, record(QStringLiteral("m2"), 1.5)).ok());
+        const PredictionRecords records = PredictionRecords::read(pred);
+        for (const QString &s : {QStringLiteral("a"), QStringLiteral("b"), QStringLiteral("c")})
+            QCOMPARE(records.of(s), predictionRecord(pred, s));
+        QCOMPARE(records.of(QStringLiteral("b")).value(QStringLiteral("temperature")).toDouble(), 1.5);
+        QVERIFY(recordPredictions(pred, {QStringLiteral("a")}, record(QStringLiteral("m3"), 2.0)).ok());
+        QCOMPARE(records.of(QStringLiteral("a")).value(QStringLiteral("bundle")).toString(), QStringLiteral("m1"));
+
+        QTemporaryDir old;
+        xtas::test::writeFile(old.filePath(QStringLiteral("predictions.json")), R"({"schema": "xtas-predictions", "bundle": "old", "temperature": 0.7})");
+        const PredictionRecords before = PredictionRecords::read(old.path());
+        QCOMPARE(before.of(QStringLiteral("any")).value(QStringLiteral("temperature")).toDouble(), 0.7);
+        QCOMPARE(before.of(QStringLiteral("any")), predictionRecord(old.path(), QStringLiteral("any")));
+        QVERIFY(PredictionRecords::read(dir.filePath(QStringLiteral("none"))).of(QStringLiteral("a")).isEmpty());
+    }
+
     void aStreamBeingRewrittenHasNoRecord()
     {
         QTemporaryDir dir;

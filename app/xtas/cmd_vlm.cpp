@@ -33,9 +33,9 @@ bool sameFolder(const QString &a, const QString &b)
 // with a warning when the stream's predictions.json record names another bundle; without
 // --model, the one the stream was predicted with (review/predictionsinfo.h), 1 when none is
 // recorded.
-double temperatureFor(const QString &predDir, const QString &stream, const QString &modelFolder, double modelTemperature)
+double temperatureFor(const PredictionRecords &records, const QString &stream, const QString &modelFolder, double modelTemperature)
 {
-    const QJsonObject record = predictionRecord(predDir, stream);
+    const QJsonObject record = records.of(stream);
     const QString by = record.value(QStringLiteral("bundle")).toString();
     if (!modelFolder.isEmpty()) {
         if (!by.isEmpty() && !sameFolder(by, modelFolder))
@@ -144,6 +144,7 @@ int runVlm(const QStringList &args)
         return 1;
     }
     const QDir pred(parser.value(QStringLiteral("pred")));
+    const PredictionRecords records = PredictionRecords::read(pred.path());
     err() << "xtas vlm: " << (*backend)->describe() << ", rule " << acceptRuleName(correction.rule) << ", " << refs.size() << " streams\n";
     err().flush();
     installInterruptHandler();
@@ -172,7 +173,7 @@ int runVlm(const QStringList &args)
                 err() << "xtas vlm: " << (logits ? QStringLiteral("%1: not %2 x %3 logits").arg(logitsPath).arg(ds->vocabulary.size()).arg(s.prediction.size()) : logits.error()) << "\n";
                 return 1;
             }
-            streamTemperature = temperatureFor(pred.path(), info.name, modelFolder, temperature);
+            streamTemperature = temperatureFor(records, info.name, modelFolder, temperature);
             const FloatMatrix probs = softmaxColumns(*logits, *streamTemperature);
             s.confidence = frameConfidence(probs);
             if (thresholds)

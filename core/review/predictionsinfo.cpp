@@ -84,12 +84,22 @@ Expected<void> update(const QString &dir, const QStringList &streams, const std:
 
 QJsonObject predictionRecord(const QString &dir, const QString &stream)
 {
-    const Expected<QJsonObject> info = readInfo(dir);
-    if (!info)
-        return {};
-    if (!info->contains(kStreams))
-        return topLevelRecord(*info);
-    return info->value(kStreams).toObject().value(stream).toObject();
+    return PredictionRecords::read(dir).of(stream);
+}
+
+PredictionRecords PredictionRecords::read(const QString &dir)
+{
+    PredictionRecords r;
+    if (const Expected<QJsonObject> info = readInfo(dir))
+        r.m_info = *info;
+    return r;
+}
+
+QJsonObject PredictionRecords::of(const QString &stream) const
+{
+    if (!m_info.contains(kStreams))
+        return topLevelRecord(m_info);
+    return m_info.value(kStreams).toObject().value(stream).toObject();
 }
 
 Expected<void> recordPredictions(const QString &dir, const QStringList &streams, const QJsonObject &record)

@@ -19,6 +19,17 @@ namespace xtas {
 // top-level fields; empty when there is no predictions.json or it cannot be read.
 QJsonObject predictionRecord(const QString &dir, const QString &stream);
 
+// Every stream's record of dir/predictions.json, read once: for loaders of a whole folder, which
+// would otherwise parse a file of N records once for each of the N streams.
+class PredictionRecords {
+public:
+    static PredictionRecords read(const QString &dir);
+    QJsonObject of(const QString &stream) const; // as predictionRecord(dir, stream)
+
+private:
+    QJsonObject m_info;
+};
+
 // Records `record` for `streams` in dir/predictions.json (atomically, under a lock file beside
 // it), keeping every other stream's record. A folder from before the records gives its top-level
 // fields to the streams it already holds (<stream>.txt or .logits.npy); a predictions.json that is

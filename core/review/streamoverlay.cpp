@@ -74,7 +74,7 @@ std::vector<int> StreamOverlay::setMembers(int frame) const
 }
 
 Expected<std::optional<StreamOverlay>> loadStreamOverlay(const QString &predDir, const QString &stream, const Vocabulary &vocabulary,
-                                                         int frames, const FlagOptions &flagOptions)
+                                                         int frames, const FlagOptions &flagOptions, const PredictionRecords *records)
 {
     const QDir dir(predDir);
     const auto file = [&](const char *suffix) { return dir.filePath(stream + QLatin1String(suffix)); };
@@ -114,7 +114,8 @@ Expected<std::optional<StreamOverlay>> loadStreamOverlay(const QString &predDir,
             return makeError(QStringLiteral("%1: %2 frames, but %3 has %4").arg(file(".logits.npy")).arg(logits->cols()).arg(file(".txt")).arg(n));
         // The temperature `xtas predict` recorded, so the probabilities are the calibrated ones.
         // This stream's: a folder can hold the predictions of several models.
-        const double temperature = predictionRecord(predDir, stream).value(QStringLiteral("temperature")).toDouble(1.0);
+        const QJsonObject record = records ? records->of(stream) : predictionRecord(predDir, stream);
+        const double temperature = record.value(QStringLiteral("temperature")).toDouble(1.0);
         const FloatMatrix probs = softmaxColumns(*logits, temperature > 0 ? temperature : 1.0);
         out.setProbabilities(probs);
         out.confidence = frameConfidence(probs);

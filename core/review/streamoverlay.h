@@ -10,6 +10,7 @@
 #include "data/npy.h"
 #include "data/segments.h"
 #include "data/vocabulary.h"
+#include "review/predictionsinfo.h"
 #include "vlm/flagging.h"
 
 #include <QHash>
@@ -50,8 +51,10 @@ struct StreamOverlay {
 
 // The overlay of `stream` from `predDir`; `frames` (>= 0) is the frame count it must have.
 // Nothing is returned (an empty optional) when the folder has nothing for this stream.
+// `records`: the folder's predictions.json, when the caller loading many streams read it once.
 Expected<std::optional<StreamOverlay>> loadStreamOverlay(const QString &predDir, const QString &stream, const Vocabulary &vocabulary,
-                                                         int frames, const FlagOptions &flagOptions = {});
+                                                         int frames, const FlagOptions &flagOptions = {},
+                                                         const PredictionRecords *records = nullptr);
 
 // Writes `overlay` into `dir` in the layout loadStreamOverlay reads back (<stream>.txt, and where
 // known .logits.npy as log-probabilities with temperature 1, .confidence.npy, .setsize.npy,

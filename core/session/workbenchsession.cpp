@@ -242,13 +242,14 @@ void WorkbenchSession::setOverlays(std::vector<StreamOverlay> overlays, bool kee
 std::vector<StreamOverlay> WorkbenchSession::collectPredictions(const QString &folder, QStringList *problems) const
 {
     std::vector<StreamOverlay> loaded;
+    const PredictionRecords records = PredictionRecords::read(folder);
     for (const StreamRef ref : m_dataset.allStreams()) {
         const StreamInfo &s = m_dataset.stream(ref);
         int frames = s.frames;
         if (frames < 0)
             if (AnnotationEditor *e = m_workspace->openEditor(s.name))
                 frames = e->document().frameCount;
-        auto overlay = loadStreamOverlay(folder, s.name, m_dataset.vocabulary, frames);
+        auto overlay = loadStreamOverlay(folder, s.name, m_dataset.vocabulary, frames, {}, &records);
         if (!overlay) {
             if (problems)
                 *problems << overlay.error();
