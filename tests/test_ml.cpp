@@ -276,6 +276,7 @@ private Q_SLOTS:
         qInfo("%s", qPrintable(what));
         QVERIFY2(r.logits < 1e-5 && r.inputGradient < 1e-4 && r.parameterGradient < 1e-4 && r.inferenceLogits < 1e-5, qPrintable(what));
         QVERIFY(r.inputGradientIrrelevant);
+        QVERIFY(r.frozenWeightRespected);
     }
 
     void paddedBatchEqualsOneByOne_data()

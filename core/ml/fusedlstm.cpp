@@ -185,11 +185,17 @@ public:
             // The hidden state each step started from: zero at the direction's first frame.
             const torch::Tensor zero = torch::zeros({1, B, H}, x.options());
             const torch::Tensor hPrev = d.reverse ? torch::cat({d.hidden.slice(0, 1, T), zero}) : torch::cat({zero, d.hidden.slice(0, 0, T - 1)});
-            const torch::Tensor dBias = dG.sum(0);
-            out[std::size_t(1 + 4 * k)] = dG.t().mm(xTimeMajor);
-            out[std::size_t(2 + 4 * k)] = dG.t().mm(hPrev.reshape({T * B, H}));
-            out[std::size_t(3 + 4 * k)] = dBias;
-            out[std::size_t(4 + 4 * k)] = dBias.clone();
+            // Frozen weights (a layer kept fixed in fine-tuning) need no gradient.
+            const std::size_t w = std::size_t(1 + 4 * k); // this direction's wIh, wHh, bIh, bHh
+            if (ctx->needs_input_grad(w))
+                out[w] = dG.t().mm(xTimeMajor);
+            if (ctx->needs_input_grad(w + 1))
+                out[w + 1] = dG.t().mm(hPrev.reshape({T * B, H}));
+            if (ctx->needs_input_grad(w + 2) || ctx->needs_input_grad(w + 3)) {
+                const torch::Tensor dBias = dG.sum(0);
+                out[w + 2] = dBias;
+                out[w + 3] = dBias.clone();
+            }
             if (ctx->needs_input_grad(0)) {
                 const torch::Tensor g = dG.mm(d.wIh);
                 gradX = gradX.defined() ? gradX + g : g;

@@ -136,7 +136,7 @@ RecurrenceCheck fusedRecurrenceAgainstTorch(const ModelConfig &config, std::uint
     const auto pass = [&](bool fused, bool inputGradient) {
         net->train();
         net->setFusedRecurrence(fused);
-        net->zero_grad();
+        net->zero_grad(/*set_to_none=*/true); // a frozen weight's grad stays undefined
         torch::manual_seed(seed + 1);
         const torch::Tensor input = x.clone().requires_grad_(inputGradient);
         Pass p;
@@ -147,7 +147,7 @@ RecurrenceCheck fusedRecurrenceAgainstTorch(const ModelConfig &config, std::uint
         if (inputGradient)
             p.inputGradient = input.grad().clone();
         for (const torch::Tensor &w : net->parameters())
-            p.parameterGradients.push_back(w.grad().clone());
+            p.parameterGradients.push_back(w.grad().defined() ? w.grad().clone() : torch::Tensor());
         return p;
     };
     const auto evaluation = [&](bool fused) {
@@ -159,6 +159,11 @@ RecurrenceCheck fusedRecurrenceAgainstTorch(const ModelConfig &config, std::uint
     const Pass fused = pass(true, true);
     const Pass noInputGradient = pass(true, false);
     const Pass reference = pass(false, true);
+    // A frozen recurrent weight (fine-tuning with layers kept fixed) gets no gradient, the others theirs.
+    torch::Tensor frozen = net->named_parameters()["lstm.weight_hh_l0"];
+    frozen.requires_grad_(false);
+    const Pass withFrozen = pass(true, true);
+    frozen.requires_grad_(true);
     const torch::Tensor fusedEval = evaluation(true), referenceEval = evaluation(false);
 
     const auto relative = [](const torch::Tensor &a, const torch::Tensor &b) {
@@ -171,9 +176,14 @@ RecurrenceCheck fusedRecurrenceAgainstTorch(const ModelConfig &config, std::uint
     r.inputGradient = relative(fused.inputGradient, reference.inputGradient);
     r.inferenceLogits = relative(fusedEval, referenceEval);
     r.inputGradientIrrelevant = noInputGradient.logits.equal(fused.logits);
+    r.frozenWeightRespected = withFrozen.logits.equal(fused.logits);
+    const std::vector<torch::Tensor> parameters = net->parameters();
     for (std::size_t i = 0; i < fused.parameterGradients.size(); ++i) {
         r.parameterGradient = std::max(r.parameterGradient, relative(fused.parameterGradients[i], reference.parameterGradients[i]));
         r.inputGradientIrrelevant = r.inputGradientIrrelevant && noInputGradient.parameterGradients[i].equal(fused.parameterGradients[i]);
+        const bool isFrozen = parameters[i].is_same(frozen);
+        r.frozenWeightRespected = r.frozenWeightRespected && (isFrozen ? !withFrozen.parameterGradients[i].defined()
+                                                                       : withFrozen.parameterGradients[i].equal(fused.parameterGradients[i]));
     }
     return r;
 }

@@ -50,11 +50,12 @@ std::vector<float> trainingDropout(const QString &masks, double p, int values, s
 // largest absolute differences of the logits, and of the gradients of the input and of all
 // parameters (of a fixed random linear function of the logits), each relative to the largest
 // magnitude of torch's value. Also whether the fused pass gives the same logits and parameter
-// gradients without a gradient for the input (the first layer's case in training).
+// gradients without a gradient for the input (the first layer's case in training), and no
+// gradient for a frozen recurrent weight with the others unchanged.
 struct RecurrenceCheck {
     double logits = 0, inputGradient = 0, parameterGradient = 0, inferenceLogits = 0;
     bool fusedRan = false, referenceRan = false; // each pass took the path it was meant to
-    bool inputGradientIrrelevant = false;
+    bool inputGradientIrrelevant = false, frozenWeightRespected = false;
 };
 RecurrenceCheck fusedRecurrenceAgainstTorch(const ModelConfig &config, std::uint64_t seed, int batch, int frames);
 
