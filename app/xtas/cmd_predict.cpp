@@ -105,43 +105,65 @@ int runPredict(const QStringList &args)
         err() << "xtas predict: " << outDir.path() << ": cannot create the folder\n";
         return 1;
     }
-    for (int i = 0; i < split.streams.size(); ++i) {
-        if (interruptFlag().load())
-            return 130; // what was written is whole; the rest is not there
-        const QString &name = split.streams[i];
-        const FloatMatrix *logits = &split.data.logits[std::size_t(i)];
-        Expected<void> ok = forgetPredictions(outDir.path(), {name}); // an earlier model's record must not pass for these files
-        if (ok)
-            ok = writeNpy(outDir.filePath(name + QStringLiteral(".logits.npy")), *logits);
-        if (ok)
-            ok = writeLabelFile(outDir.filePath(name + QStringLiteral(".txt")), Segmenter::argmax(*logits), loaded->dataset.vocabulary);
-        if (ok && thresholds) {
-            const CalibratedFrames frames = calibrateFrames(*logits, temperature, thresholds,
-                                                            setsMethod == QLatin1String("global") ? ConformalMethod::Global : ConformalMethod::Classwise);
-            FloatMatrix confidence(1, logits->cols()), size(1, logits->cols());
-            for (int t = 0; t < logits->cols(); ++t) {
-                confidence.set(0, t, frames.confidence[std::size_t(t)]);
-                size.set(0, t, frames.setSize[std::size_t(t)]);
-            }
-            ok = writeNpy(outDir.filePath(name + QStringLiteral(".confidence.npy")), confidence);
-            if (ok)
-                ok = writeNpy(outDir.filePath(name + QStringLiteral(".sets.npy")), *frames.sets);
-            if (ok)
-                ok = writeNpy(outDir.filePath(name + QStringLiteral(".setsize.npy")), size);
-        } else if (ok) {
-            // An uncalibrated model has no sets: an earlier run's must not pass for this one's.
-            for (const char *suffix : {".confidence.npy", ".sets.npy", ".setsize.npy"})
-                if (const QString stale = outDir.filePath(name + QLatin1String(suffix)); QFileInfo::exists(stale) && !QFile::remove(stale))
-                    ok = makeError(QStringLiteral("%1: cannot remove the earlier run's file").arg(stale));
-        }
-        if (ok)
-            ok = recordPredictions(outDir.path(), {name}, record);
-        if (!ok) {
+    // predictions.json is rewritten twice per batch of streams, not twice per stream (at thousands
+    // of streams each rewrite parses and writes thousands of records): a batch's records are
+    // forgotten, its files written, then its records written. A run killed outright leaves at
+    // most one batch unrecorded (read with temperature 1 until predicted again); Ctrl-C and a
+    // failed write record the streams that were written whole.
+    constexpr int kBatch = 64;
+    const int n = int(split.streams.size());
+    for (int first = 0; first < n; first += kBatch) {
+        const QStringList batch = split.streams.mid(first, kBatch);
+        if (auto ok = forgetPredictions(outDir.path(), batch); !ok) { // an earlier model's records must not pass for these files
             err() << "xtas predict: " << ok.error() << "\n";
             return 1;
         }
-        err() << QStringLiteral("[%1/%2] %3 (%4 frames)\n").arg(i + 1).arg(split.streams.size()).arg(name).arg(logits->cols());
-        err().flush();
+        QStringList written;
+        const auto recordWritten = [&] { return written.isEmpty() ? Expected<void>() : recordPredictions(outDir.path(), written, record); };
+        for (int i = first; i < first + int(batch.size()); ++i) {
+            if (interruptFlag().load()) {
+                if (auto ok = recordWritten(); !ok)
+                    err() << "xtas predict: " << ok.error() << "\n";
+                return 130; // what was written is whole and recorded; the rest is not there
+            }
+            const QString &name = split.streams[i];
+            const FloatMatrix *logits = &split.data.logits[std::size_t(i)];
+            Expected<void> ok = writeNpy(outDir.filePath(name + QStringLiteral(".logits.npy")), *logits);
+            if (ok)
+                ok = writeLabelFile(outDir.filePath(name + QStringLiteral(".txt")), Segmenter::argmax(*logits), loaded->dataset.vocabulary);
+            if (ok && thresholds) {
+                const CalibratedFrames frames = calibrateFrames(*logits, temperature, thresholds,
+                                                                setsMethod == QLatin1String("global") ? ConformalMethod::Global : ConformalMethod::Classwise);
+                FloatMatrix confidence(1, logits->cols()), size(1, logits->cols());
+                for (int t = 0; t < logits->cols(); ++t) {
+                    confidence.set(0, t, frames.confidence[std::size_t(t)]);
+                    size.set(0, t, frames.setSize[std::size_t(t)]);
+                }
+                ok = writeNpy(outDir.filePath(name + QStringLiteral(".confidence.npy")), confidence);
+                if (ok)
+                    ok = writeNpy(outDir.filePath(name + QStringLiteral(".sets.npy")), *frames.sets);
+                if (ok)
+                    ok = writeNpy(outDir.filePath(name + QStringLiteral(".setsize.npy")), size);
+            } else if (ok) {
+                // An uncalibrated model has no sets: an earlier run's must not pass for this one's.
+                for (const char *suffix : {".confidence.npy", ".sets.npy", ".setsize.npy"})
+                    if (const QString stale = outDir.filePath(name + QLatin1String(suffix)); QFileInfo::exists(stale) && !QFile::remove(stale))
+                        ok = makeError(QStringLiteral("%1: cannot remove the earlier run's file").arg(stale));
+            }
+            if (!ok) {
+                err() << "xtas predict: " << ok.error() << "\n";
+                if (auto recorded = recordWritten(); !recorded)
+                    err() << "xtas predict: " << recorded.error() << "\n";
+                return 1;
+            }
+            written << name;
+            err() << QStringLiteral("[%1/%2] %3 (%4 frames)\n").arg(i + 1).arg(n).arg(name).arg(logits->cols());
+            err().flush();
+        }
+        if (auto ok = recordWritten(); !ok) {
+            err() << "xtas predict: " << ok.error() << "\n";
+            return 1;
+        }
     }
     out().flush();
     return 0;
