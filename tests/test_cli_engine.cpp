@@ -1,5 +1,6 @@
 // xtas train / predict / eval / score end to end on a small synthetic dataset, and their errors.
 #include "data/npy.h"
+#include "review/predictionsinfo.h"
 #include "testutil.h"
 
 #include <QJsonArray>
@@ -276,8 +277,9 @@ private Q_SLOTS:
         QCOMPARE(testStreams, 2);
     }
 
-    // Without --model, xtas vlm reads each stream's logits with the temperature it was predicted
-    // with (predictions.json); with a --model that did not write them it warns and uses its own.
+    // xtas vlm reads each stream's logits with the temperature its predictions.json record gives
+    // (with or without --model), else --model's, else 1; it warns when --model did not predict the
+    // stream. The same temperature gives the same flags and answers.
     void vlmReadsEachStreamsTemperature()
     {
         const QString bundle = m_dir.filePath(QStringLiteral("vlmcal"));
@@ -292,29 +294,55 @@ private Q_SLOTS:
         const Run p = runXtas({QStringLiteral("predict"), QStringLiteral("--model"), bundle, QStringLiteral("--data"), m_data,
                                QStringLiteral("--split"), QStringLiteral("robot_test"), QStringLiteral("--out"), pred});
         QVERIFY2(p.code == 0, qPrintable(p.err));
-        const auto vlm = [&](const QStringList &extra, const QString &out) {
-            return runXtas(QStringList{QStringLiteral("vlm"), QStringLiteral("--data"), m_data, QStringLiteral("--pred"), pred, QStringLiteral("--split"),
+        // The same predictions without their records (a folder from elsewhere).
+        const QString bare = m_dir.filePath(QStringLiteral("vlmbarepred"));
+        QVERIFY(QDir().mkpath(bare));
+        for (const QString &f : QDir(pred).entryList({QStringLiteral("*.txt"), QStringLiteral("*.logits.npy")}, QDir::Files))
+            QVERIFY(QFile::copy(pred + QLatin1Char('/') + f, bare + QLatin1Char('/') + f));
+        const auto vlm = [&](const QString &folder, const QStringList &extra, const QString &out) {
+            return runXtas(QStringList{QStringLiteral("vlm"), QStringLiteral("--data"), m_data, QStringLiteral("--pred"), folder, QStringLiteral("--split"),
                                        QStringLiteral("robot_test"), QStringLiteral("--endpoint"), QStringLiteral("simulate:accuracy=0.6"),
                                        QStringLiteral("--out"), m_dir.filePath(out)} + extra);
         };
+        const auto streams = [&](const QString &out) {
+            return readJson(m_dir.filePath(out) + QStringLiteral("/suggestions.json")).value(QStringLiteral("streams")).toArray();
+        };
         const auto temperatures = [&](const QString &out) {
             QList<double> ts;
-            for (const QJsonValue &v : readJson(m_dir.filePath(out) + QStringLiteral("/suggestions.json")).value(QStringLiteral("streams")).toArray())
+            for (const QJsonValue &v : streams(out))
                 ts.append(v.toObject().value(QStringLiteral("temperature")).toDouble(-1));
             return ts;
         };
-        const Run own = vlm({}, QStringLiteral("vlm-recorded"));
-        QVERIFY2(own.code == 0, qPrintable(own.err));
-        QVERIFY2(!own.err.contains(QStringLiteral("warning")), qPrintable(own.err));
+        const Run own = vlm(pred, {}, QStringLiteral("vlm-recorded"));
+        QVERIFY2(own.code == 0 && !own.err.contains(QStringLiteral("warning")), qPrintable(own.err));
         QCOMPARE(temperatures(QStringLiteral("vlm-recorded")), QList<double>({t, t}));
-        const Run other = vlm({QStringLiteral("--model"), m_bundle}, QStringLiteral("vlm-other"));
+        // --model named another way (a trailing slash): the same bundle, no warning, the same answers.
+        const Run same = vlm(pred, {QStringLiteral("--model"), bundle + QLatin1Char('/')}, QStringLiteral("vlm-same"));
+        QVERIFY2(same.code == 0 && !same.err.contains(QStringLiteral("warning")), qPrintable(same.err));
+        QCOMPARE(temperatures(QStringLiteral("vlm-same")), QList<double>({t, t}));
+        QCOMPARE(streams(QStringLiteral("vlm-same")), streams(QStringLiteral("vlm-recorded")));
+        // Another --model: the recorded temperature still reads the logits; its thresholds would
+        // make the sets, so each stream is named in a warning.
+        const Run other = vlm(pred, {QStringLiteral("--model"), m_bundle}, QStringLiteral("vlm-other"));
         QVERIFY2(other.code == 0, qPrintable(other.err));
         QCOMPARE(other.err.count(QStringLiteral("warning:")), 2);
         QVERIFY2(other.err.contains(QStringLiteral("was predicted by ") + bundle), qPrintable(other.err));
-        QCOMPARE(temperatures(QStringLiteral("vlm-other")), QList<double>({1.0, 1.0}));
-        const Run same = vlm({QStringLiteral("--model"), bundle}, QStringLiteral("vlm-same"));
-        QVERIFY2(same.code == 0 && !same.err.contains(QStringLiteral("warning")), qPrintable(same.err));
-        QCOMPARE(temperatures(QStringLiteral("vlm-same")), QList<double>({t, t}));
+        QCOMPARE(temperatures(QStringLiteral("vlm-other")), QList<double>({t, t}));
+        // No records: --model's temperature, else 1.
+        const Run bareModel = vlm(bare, {QStringLiteral("--model"), bundle}, QStringLiteral("vlm-bare-model"));
+        QVERIFY2(bareModel.code == 0, qPrintable(bareModel.err));
+        QCOMPARE(temperatures(QStringLiteral("vlm-bare-model")), QList<double>({t, t}));
+        QCOMPARE(streams(QStringLiteral("vlm-bare-model")), streams(QStringLiteral("vlm-recorded")));
+        const Run bareAlone = vlm(bare, {}, QStringLiteral("vlm-bare"));
+        QVERIFY2(bareAlone.code == 0, qPrintable(bareAlone.err));
+        QCOMPARE(temperatures(QStringLiteral("vlm-bare")), QList<double>({1.0, 1.0}));
+        // A record that makes no sense is named and not used.
+        xtas::test::writeFile(pred + QStringLiteral("/predictions.json"), R"({"streams": {}})");
+        QVERIFY(xtas::recordPredictions(pred, QDir(pred).entryList({QStringLiteral("*.txt")}, QDir::Files).replaceInStrings(QStringLiteral(".txt"), QString()),
+                                  QJsonObject{{QStringLiteral("temperature"), -2}}));
+        const Run broken = vlm(pred, {}, QStringLiteral("vlm-broken"));
+        QVERIFY2(broken.code == 0 && broken.err.contains(QStringLiteral("predictions.json: stream")), qPrintable(broken.err));
+        QCOMPARE(temperatures(QStringLiteral("vlm-broken")), QList<double>({1.0, 1.0}));
     }
 
     void conformalFromPredictionFolders()

@@ -95,6 +95,30 @@ private Q_SLOTS:
         QVERIFY(PredictionRecords::read(dir.filePath(QStringLiteral("none"))).of(QStringLiteral("a")).isEmpty());
     }
 
+    // A loader can tell that a writer changed the folder's records after it read them, and why a
+    // file gave no records.
+    void aSnapshotKnowsWhenItIsStale()
+    {
+        QTemporaryDir dir;
+        const QString pred = dir.filePath(QStringLiteral("pred"));
+        const PredictionRecords none = PredictionRecords::read(pred);
+        QVERIFY(none.isCurrent() && none.error().isEmpty());
+        QVERIFY(recordPredictions(pred, {QStringLiteral("a")}, record(QStringLiteral("m1"), 0.8)).ok());
+        QVERIFY(!none.isCurrent()); // created since
+        const PredictionRecords one = PredictionRecords::read(pred);
+        QVERIFY(one.isCurrent());
+        QVERIFY(recordPredictions(pred, {QStringLiteral("b")}, record(QStringLiteral("m2"), 1.5)).ok());
+        QVERIFY(!one.isCurrent());
+
+        xtas::test::writeFile(QDir(pred).filePath(QStringLiteral("predictions.json")), "[1, 2]");
+        const PredictionRecords list = PredictionRecords::read(pred);
+        QVERIFY2(list.error().contains(QDir(pred).filePath(QStringLiteral("predictions.json"))), qPrintable(list.error()));
+        QVERIFY(list.of(QStringLiteral("a")).isEmpty());
+        QVERIFY(QFile::remove(QDir(pred).filePath(QStringLiteral("predictions.json"))));
+        QVERIFY(QDir().mkpath(QDir(pred).filePath(QStringLiteral("predictions.json")))); // cannot be read
+        QVERIFY(!PredictionRecords::read(pred).error().isEmpty());
+    }
+
     void aStreamBeingRewrittenHasNoRecord()
     {
         QTemporaryDir dir;

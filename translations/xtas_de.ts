@@ -2108,5 +2108,9 @@ Sie gehören zu diesem Datensatz. Abbrechen? (Ein abgebrochenes Training behält
         <source>The predictions are shown but not kept: %1</source>
         <translation>Die Vorhersagen werden angezeigt, aber nicht aufbewahrt: %1</translation>
     </message>
+    <message>
+        <source>%1 (its streams are shown with temperature 1)</source>
+        <translation>%1 (ihre Streams werden mit Temperatur 1 angezeigt)</translation>
+    </message>
 </context>
 </TS>

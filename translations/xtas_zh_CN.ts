@@ -2099,5 +2099,9 @@ They belong to this dataset. Cancel them? (A cancelled training run keeps its la
         <source>The predictions are shown but not kept: %1</source>
         <translation>预测已显示但未保存：%1</translation>
     </message>
+    <message>
+        <source>%1 (its streams are shown with temperature 1)</source>
+        <translation>%1（其中的流以温度 1 显示）</translation>
+    </message>
 </context>
 </TS>

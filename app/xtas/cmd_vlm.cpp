@@ -16,6 +16,8 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 
+#include <cmath>
+
 namespace xtas::cli {
 
 namespace {
@@ -29,24 +31,38 @@ bool sameFolder(const QString &a, const QString &b)
     return canonical(a) == canonical(b);
 }
 
-// The temperature a stream's logits are read with: --model's (its thresholds were fitted at it),
-// with a warning when the stream's predictions.json record names another bundle; without
-// --model, the one the stream was predicted with (review/predictionsinfo.h), 1 when none is
-// recorded.
-double temperatureFor(const PredictionRecords &records, const QString &stream, const QString &modelFolder, double modelTemperature)
+// The temperature a stream's logits are read with: the one its predictions.json record gives
+// (review/predictionsinfo.h: the model that wrote them knew how; the workbench writes calibrated
+// log-probabilities with temperature 1), else --model's, else 1. Read after the logits: a writer
+// forgets a stream's record before replacing its files and records it after. Warns when --model,
+// whose thresholds make the sets, is not what predicted the stream, or was calibrated again since.
+double temperatureFor(const QString &predDir, const QString &stream, const QString &modelFolder, double modelTemperature)
 {
-    const QJsonObject record = records.of(stream);
+    const QString file = QDir(predDir).filePath(QStringLiteral("predictions.json"));
+    const QJsonObject record = predictionRecord(predDir, stream);
+    if (record.isEmpty())
+        return modelFolder.isEmpty() ? 1.0 : modelTemperature;
+    const QJsonValue value = record.value(QStringLiteral("temperature"));
+    const double t = value.toDouble(-1);
+    if (!value.isUndefined() && !(t > 0 && std::isfinite(t))) {
+        err() << QStringLiteral("xtas vlm: warning: %1: stream %2 has temperature %3; its logits are read with 1\n")
+                     .arg(file, stream, QString::fromUtf8(QJsonDocument(QJsonArray{value}).toJson(QJsonDocument::Compact)).mid(1).chopped(1));
+        return 1.0;
+    }
+    const double temperature = value.isUndefined() ? 1.0 : t;
     const QString by = record.value(QStringLiteral("bundle")).toString();
     if (!modelFolder.isEmpty()) {
         if (!by.isEmpty() && !sameFolder(by, modelFolder))
-            err() << QStringLiteral("xtas vlm: warning: %1 was predicted by %2, not by --model %3; its confidences and sets use --model's "
-                                    "temperature (%4) and thresholds\n")
-                         .arg(stream, by, modelFolder)
+            err() << QStringLiteral("xtas vlm: warning: %1 was predicted by %2, not by --model %3; its sets use --model's thresholds\n")
+                         .arg(stream, by, modelFolder);
+        else if (record.value(QStringLiteral("written_by")).toString() == QLatin1String("xtas predict") && std::abs(temperature - modelTemperature) > 1e-9)
+            err() << QStringLiteral("xtas vlm: warning: %1 was predicted at temperature %2, --model is calibrated at %3 now; its sets use "
+                                    "the thresholds of --model's calibration\n")
+                         .arg(stream)
+                         .arg(temperature)
                          .arg(modelTemperature);
-        return modelTemperature;
     }
-    const double t = record.value(QStringLiteral("temperature")).toDouble(1.0);
-    return t > 0 ? t : 1.0;
+    return temperature;
 }
 
 } // namespace
@@ -144,7 +160,9 @@ int runVlm(const QStringList &args)
         return 1;
     }
     const QDir pred(parser.value(QStringLiteral("pred")));
-    const PredictionRecords records = PredictionRecords::read(pred.path());
+    if (const QString broken = PredictionRecords::read(pred.path()).error(); !broken.isEmpty())
+        err() << "xtas vlm: warning: " << broken << "; its streams' logits are read with "
+              << (modelFolder.isEmpty() ? QStringLiteral("temperature 1") : QStringLiteral("--model's temperature")) << "\n";
     err() << "xtas vlm: " << (*backend)->describe() << ", rule " << acceptRuleName(correction.rule) << ", " << refs.size() << " streams\n";
     err().flush();
     installInterruptHandler();
@@ -173,7 +191,7 @@ int runVlm(const QStringList &args)
                 err() << "xtas vlm: " << (logits ? QStringLiteral("%1: not %2 x %3 logits").arg(logitsPath).arg(ds->vocabulary.size()).arg(s.prediction.size()) : logits.error()) << "\n";
                 return 1;
             }
-            streamTemperature = temperatureFor(records, info.name, modelFolder, temperature);
+            streamTemperature = temperatureFor(pred.path(), info.name, modelFolder, temperature);
             const FloatMatrix probs = softmaxColumns(*logits, *streamTemperature);
             s.confidence = frameConfidence(probs);
             if (thresholds)

@@ -87,12 +87,42 @@ QJsonObject predictionRecord(const QString &dir, const QString &stream)
     return PredictionRecords::read(dir).of(stream);
 }
 
+namespace {
+
+// The file's bytes; empty when there is none.
+Expected<QByteArray> infoBytes(const QString &dir)
+{
+    const QString path = QDir(dir).filePath(kFile);
+    if (!QFileInfo::exists(path))
+        return QByteArray();
+    return readWholeFile(path);
+}
+
+} // namespace
+
 PredictionRecords PredictionRecords::read(const QString &dir)
 {
     PredictionRecords r;
-    if (const Expected<QJsonObject> info = readInfo(dir))
-        r.m_info = *info;
+    r.m_dir = dir;
+    const Expected<QByteArray> bytes = infoBytes(dir);
+    if (!bytes) {
+        r.m_error = bytes.error();
+        return r;
+    }
+    r.m_bytes = *bytes;
+    if (r.m_bytes.isEmpty())
+        return r;
+    const QJsonDocument doc = QJsonDocument::fromJson(r.m_bytes);
+    if (!doc.isObject())
+        r.m_error = QStringLiteral("%1: not a JSON object").arg(QDir(dir).filePath(kFile));
+    r.m_info = doc.object();
     return r;
+}
+
+bool PredictionRecords::isCurrent() const
+{
+    const Expected<QByteArray> now = infoBytes(m_dir);
+    return now && *now == m_bytes;
 }
 
 QJsonObject PredictionRecords::of(const QString &stream) const

@@ -20,13 +20,21 @@ namespace xtas {
 QJsonObject predictionRecord(const QString &dir, const QString &stream);
 
 // Every stream's record of dir/predictions.json, read once: for loaders of a whole folder, which
-// would otherwise parse a file of N records once for each of the N streams.
+// would otherwise parse a file of N records once for each of the N streams. A snapshot: a
+// loader that read files after it checks isCurrent() (a writer may have replaced streams and
+// their records meanwhile) and loads again if not.
 class PredictionRecords {
 public:
     static PredictionRecords read(const QString &dir);
     QJsonObject of(const QString &stream) const; // as predictionRecord(dir, stream)
+    // Whether dir/predictions.json still holds what was read (or is still absent).
+    bool isCurrent() const;
+    // Why the file could not be read ("" when it was, or there is none): its streams have no record.
+    QString error() const { return m_error; }
 
 private:
+    QString m_dir, m_error;
+    QByteArray m_bytes;
     QJsonObject m_info;
 };
 

@@ -152,7 +152,7 @@ Expected<std::optional<StreamOverlay>> loadStreamOverlay(const QString &predDir,
 
 Expected<void> saveOverlayFolderInfo(const QString &dir, const QString &bundle, const QStringList &streams)
 {
-    const QJsonObject record{{QStringLiteral("temperature"), 1.0}, {QStringLiteral("bundle"), QDir::cleanPath(bundle)},
+    const QJsonObject record{{QStringLiteral("temperature"), 1.0}, {QStringLiteral("bundle"), QFileInfo(bundle).absoluteFilePath()},
                              {QStringLiteral("written_by"), QStringLiteral("xtas-workbench")}};
     return recordPredictions(dir, streams, record);
 }

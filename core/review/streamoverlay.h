@@ -10,7 +10,6 @@
 #include "data/npy.h"
 #include "data/segments.h"
 #include "data/vocabulary.h"
-#include "review/predictionsinfo.h"
 #include "vlm/flagging.h"
 
 #include <QHash>
@@ -19,6 +18,8 @@
 #include <vector>
 
 namespace xtas {
+
+class PredictionRecords; // review/predictionsinfo.h
 
 struct VlmSuggestionView {
     Segment segment;      // the flagged segment with its predicted label

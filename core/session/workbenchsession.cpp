@@ -241,22 +241,34 @@ void WorkbenchSession::setOverlays(std::vector<StreamOverlay> overlays, bool kee
 
 std::vector<StreamOverlay> WorkbenchSession::collectPredictions(const QString &folder, QStringList *problems) const
 {
+    // predictions.json once for all streams; read again should a writer (xtas predict into the
+    // same folder) have replaced streams while they were read, so no stream's logits meet an
+    // older record's temperature.
     std::vector<StreamOverlay> loaded;
-    const PredictionRecords records = PredictionRecords::read(folder);
-    for (const StreamRef ref : m_dataset.allStreams()) {
-        const StreamInfo &s = m_dataset.stream(ref);
-        int frames = s.frames;
-        if (frames < 0)
-            if (AnnotationEditor *e = m_workspace->openEditor(s.name))
-                frames = e->document().frameCount;
-        auto overlay = loadStreamOverlay(folder, s.name, m_dataset.vocabulary, frames, {}, &records);
-        if (!overlay) {
-            if (problems)
-                *problems << overlay.error();
-        } else if (overlay->has_value()) {
-            loaded.push_back(std::move(**overlay));
+    QStringList found;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+        loaded.clear();
+        found.clear();
+        const PredictionRecords records = PredictionRecords::read(folder);
+        for (const StreamRef ref : m_dataset.allStreams()) {
+            const StreamInfo &s = m_dataset.stream(ref);
+            int frames = s.frames;
+            if (frames < 0)
+                if (AnnotationEditor *e = m_workspace->openEditor(s.name))
+                    frames = e->document().frameCount;
+            auto overlay = loadStreamOverlay(folder, s.name, m_dataset.vocabulary, frames, {}, &records);
+            if (!overlay)
+                found << overlay.error();
+            else if (overlay->has_value())
+                loaded.push_back(std::move(**overlay));
         }
+        if (!records.error().isEmpty())
+            found << tr("%1 (its streams are shown with temperature 1)").arg(records.error());
+        if (records.isCurrent())
+            break;
     }
+    if (problems)
+        *problems << found;
     return loaded;
 }
 
