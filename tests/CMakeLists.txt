@@ -98,6 +98,8 @@ xtas_add_test(test_experiment_plan SOURCES test_experiment_plan.cpp LIBS xtas_ml
 add_dependencies(test_experiment_plan xtas)
 xtas_add_test(test_architecture_experiment SOURCES test_architecture_experiment.cpp LIBS xtas_ml)
 add_dependencies(test_architecture_experiment xtas)
+xtas_add_test(test_mistakes_experiment SOURCES test_mistakes_experiment.cpp LIBS xtas_ml)
+add_dependencies(test_mistakes_experiment xtas)
 # A real one-node Slurm cluster (Debian's slurmctld, slurmd, munge) started and stopped by the test;
 # skips without root or the packages.
 xtas_add_test(test_slurm SOURCES test_slurm.cpp LIBS xtas_core)

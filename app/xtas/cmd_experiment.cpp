@@ -563,7 +563,7 @@ int runMistakesStudy(const QStringList &args)
         "The mistakes study on robot_test (Human-to-Robot predictions, task model of robot_train) and hand_val (Hand-Only\n"
         "predictions, task model of hand_train): the detector on the ground truth and on each seed's predictions (labels,\n"
         "conformal sets, probability), beside two baselines. Needs an `xtas experiment transfer` folder (its bundles get\n"
-        "calibrated: alpha 0.1). Writes DIR/mistakes.{md,json}."));
+        "calibrated: alpha 0.1). Writes DIR/mistakes.{md,json} at the end; Ctrl-C or SIGTERM stop it (exit 130, no report)."));
     parser.addHelpOption();
     parser.addOption({QStringLiteral("data"), QStringLiteral("Dataset folder."), QStringLiteral("DS")});
     parser.addOption({QStringLiteral("transfer"), QStringLiteral("Output folder of xtas experiment transfer."), QStringLiteral("DIR")});
@@ -587,10 +587,12 @@ int runMistakesStudy(const QStringList &args)
         return 2;
     o.commandLine = QStringLiteral("xtas ") + QCoreApplication::arguments().mid(1).join(QLatin1Char(' '));
     setTorchThreads(o.threads);
+    installInterruptHandler(); // Ctrl-C / SIGTERM: stop, no report written, exit 130
+    o.cancel = &interruptFlag();
     auto report = runMistakesExperiment(o, logLine);
     if (!report) {
         err() << "xtas experiment mistakes: " << report.error() << "\n";
-        return 1;
+        return interruptFlag().load() ? 130 : 1;
     }
     out() << *report;
     out().flush();

@@ -116,7 +116,14 @@ Expected<QString> runMistakesExperiment(const MistakesExperimentOptions &options
                      }(), options.transferDir, options.commandLine);
     QJsonObject json{{QStringLiteral("experiment"), QStringLiteral("mistakes")}, {QStringLiteral("dataset"), ds->root}};
     QStringList commands;
+    const auto cancelled = [&] { return options.cancel && options.cancel->load(); };
+    const auto interrupted = [&] {
+        return makeError(QStringLiteral("interrupted: no report written (mistakes.md and mistakes.json are written at the end); the same command "
+                                        "starts it again"));
+    };
     for (const Part &part : parts) {
+        if (cancelled())
+            return interrupted();
         auto task = learnTaskModel(*ds, {part.trainSplit});
         if (!task)
             return Error{task.error()};
@@ -138,6 +145,8 @@ Expected<QString> runMistakesExperiment(const MistakesExperimentOptions &options
         Row labels{QStringLiteral("Detector on predictions, labels only"), {}}, sets{QStringLiteral("Detector on predictions, conformal sets"), {}},
             prob{QStringLiteral("Detector on predictions, weighed by probability"), {}}, repeats{QStringLiteral("Baseline: repeated labels only (predictions)"), {}};
         for (const std::uint64_t seed : options.seeds) {
+            if (cancelled())
+                return interrupted();
             // A copy of the transfer study's bundle is calibrated, so that study stays as it was.
             const QString source = QDir(options.transferDir).filePath(QStringLiteral("bundles/%1_s%2").arg(part.bundlePrefix).arg(seed));
             const QString bundle = out.filePath(QStringLiteral("bundles/%1_s%2").arg(part.bundlePrefix).arg(seed));
@@ -166,7 +175,9 @@ Expected<QString> runMistakesExperiment(const MistakesExperimentOptions &options
             QStringList streams;
             for (const StreamRef &ref : ds->streamsInSplit(part.split))
                 streams << ds->stream(ref).name;
-            auto overlays = predictOverlays(*ds, bundle, streams, options.threads, nullptr, {});
+            auto overlays = predictOverlays(*ds, bundle, streams, options.threads, options.cancel, {});
+            if (cancelled())
+                return interrupted();
             if (!overlays)
                 return Error{overlays.error()};
             QHash<QString, StreamOverlay> byStream;
@@ -244,6 +255,8 @@ Expected<QString> runMistakesExperiment(const MistakesExperimentOptions &options
     }
     // The detector alone on the ground truth of a dataset with many mistakes: enough truth to say
     // per type what the rules find and what they cannot.
+    if (cancelled())
+        return interrupted();
     if (!options.detectorDataset.isEmpty()) {
         auto rich = Dataset::open(options.detectorDataset);
         if (!rich)

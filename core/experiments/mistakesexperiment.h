@@ -11,6 +11,7 @@
 
 #include <QString>
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -25,6 +26,8 @@ struct MistakesExperimentOptions {
     QString outDir;
     QString commandLine;
     int threads = 0;
+    // Set (Ctrl-C): the study stops between steps and inside predictions, writing no report.
+    const std::atomic<bool> *cancel = nullptr;
 };
 
 Expected<QString> runMistakesExperiment(const MistakesExperimentOptions &options, const std::function<void(const QString &)> &log);
