@@ -46,7 +46,7 @@ double temperatureFor(const QString &predDir, const QString &stream, const QStri
     const double t = value.toDouble(-1);
     if (!value.isUndefined() && !(t > 0 && std::isfinite(t))) {
         err() << QStringLiteral("xtas vlm: warning: %1: stream %2 has temperature %3; its logits are read with 1\n")
-                     .arg(file, stream, QString::fromUtf8(QJsonDocument(QJsonArray{value}).toJson(QJsonDocument::Compact)).mid(1).chopped(1));
+                     .arg(file, stream, value.toVariant().toString());
         return 1.0;
     }
     const double temperature = value.isUndefined() ? 1.0 : t;

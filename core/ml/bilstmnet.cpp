@@ -26,10 +26,9 @@ std::vector<torch::Tensor> BilstmNetImpl::forward(const torch::Tensor &features,
     bool fused = false;
     if (lengths.eq(T).all().item<bool>()) {
         const torch::Tensor w = m_lstm->all_weights().front(); // a copy: all_weights() is a temporary
-        const bool fusable = m_fused && T > 0 && x.device().is_cpu() && x.scalar_type() == torch::kFloat && w.device().is_cpu() &&
-                             w.scalar_type() == torch::kFloat;
-        fused = fusable;
-        out = fusable ? fusedLstm(x) : std::get<0>(m_lstm->forward(x));
+        fused = m_fused && T > 0 && x.device().is_cpu() && x.scalar_type() == torch::kFloat && w.device().is_cpu() &&
+                w.scalar_type() == torch::kFloat;
+        out = fused ? fusedLstm(x) : std::get<0>(m_lstm->forward(x));
     } else {
         const rnn::PackedSequence packed = rnn::pack_padded_sequence(x, lengths, /*batch_first=*/true, /*enforce_sorted=*/false);
         out = std::get<0>(rnn::pad_packed_sequence(std::get<0>(m_lstm->forward_with_packed_input(packed)), true, 0.0, T));

@@ -18,14 +18,20 @@ namespace {
 const QString kFile = QStringLiteral("predictions.json");
 const QString kStreams = QStringLiteral("streams");
 
+// The file's bytes; empty when there is none.
+Expected<QByteArray> infoBytes(const QString &dir)
+{
+    const QString path = QDir(dir).filePath(kFile);
+    if (!QFileInfo::exists(path))
+        return QByteArray();
+    return readWholeFile(path);
+}
+
 // The file as an object: empty when there is none or it is not a JSON object (nothing in it can
 // be kept); an error when it is there but cannot be read (its records must not be overwritten).
 Expected<QJsonObject> readInfo(const QString &dir)
 {
-    const QString path = QDir(dir).filePath(kFile);
-    if (!QFileInfo::exists(path))
-        return QJsonObject();
-    const Expected<QByteArray> bytes = readWholeFile(path);
+    const Expected<QByteArray> bytes = infoBytes(dir);
     if (!bytes)
         return Error{bytes.error()};
     return QJsonDocument::fromJson(*bytes).object();
@@ -86,19 +92,6 @@ QJsonObject predictionRecord(const QString &dir, const QString &stream)
 {
     return PredictionRecords::read(dir).of(stream);
 }
-
-namespace {
-
-// The file's bytes; empty when there is none.
-Expected<QByteArray> infoBytes(const QString &dir)
-{
-    const QString path = QDir(dir).filePath(kFile);
-    if (!QFileInfo::exists(path))
-        return QByteArray();
-    return readWholeFile(path);
-}
-
-} // namespace
 
 PredictionRecords PredictionRecords::read(const QString &dir)
 {
