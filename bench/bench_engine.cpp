@@ -1,11 +1,13 @@
 // The engine against plain PyTorch, side by side in one run on the same data and threads:
 // training throughput (frames per second of an epoch, batch of 1 video, the paper's MS-TCN++
 // 4 x 14 layers x 64 maps) and inference (ms per 10k frames). Also the project's batched training
-// (4 videos per step, masked), which changes the optimisation trajectory and is an option.
+// (4 videos per step, masked), which changes the optimisation trajectory and is an option, and
+// the engine with torch's conv1d in its dilated layers instead of ml/gemmconv.h's GEMMs.
 // Run: build/release/bench/bench_engine [THREADS] [VIDEOS] [FRAMES]
 #include "benchutil.h"
 #include "common/random.h"
 #include "data/npy.h"
+#include "ml/modelprobe.h"
 #include "ml/segmenter.h"
 #include "ml/trainer.h"
 
@@ -110,15 +112,24 @@ int main(int argc, char **argv)
     const double xtasTrainBatched = trainFramesPerSecond(set, 4, dir.filePath(QStringLiteral("b4")), epochs);
     const double xtasTrainFast = trainFramesPerSecond(set, 1, dir.filePath(QStringLiteral("fast")), epochs, QStringLiteral("fast"));
     auto model = Segmenter::load(dir.filePath(QStringLiteral("b1")));
-    (void)model->logits(infer);
-    double best = 1e30;
-    for (int r = 0; r < 5; ++r) {
-        QElapsedTimer t;
-        t.start();
+    const auto inferMs = [&] {
         (void)model->logits(infer);
-        best = std::min(best, t.nsecsElapsed() / 1e6);
-    }
-    const double xtasInfer = best;
+        double best = 1e30;
+        for (int r = 0; r < 5; ++r) {
+            QElapsedTimer t;
+            t.start();
+            (void)model->logits(infer);
+            best = std::min(best, t.nsecsElapsed() / 1e6);
+        }
+        return best;
+    };
+    const double xtasInfer = inferMs();
+    // The same with torch's conv1d in the dilated layers (the path before ml/gemmconv.h).
+    probe::setReferenceConvolutions(true);
+    const double convTrain = trainFramesPerSecond(set, 1, dir.filePath(QStringLiteral("conv")), epochs);
+    const double convTrainFast = trainFramesPerSecond(set, 1, dir.filePath(QStringLiteral("convfast")), epochs, QStringLiteral("fast"));
+    const double convInfer = inferMs();
+    probe::setReferenceConvolutions(false);
 
     QProcess py;
     py.start(QStringLiteral("/usr/bin/python3"), {QStringLiteral(XTAS_BENCH_DIR "/mstcn_pytorch.py"), dir.path(),
@@ -138,5 +149,8 @@ int main(int argc, char **argv)
     std::printf("| training, batch 4 masked (frames/s) | %.0f | - | %.2fx |\n", xtasTrainBatched, xtasTrainBatched / refTrain);
     std::printf("| training, batch 1, --dropout-masks fast (frames/s) | %.0f | - | %.2fx |\n", xtasTrainFast, xtasTrainFast / refTrain);
     std::printf("| inference (ms per 10k frames) | %.1f | %.1f | %.2fx faster |\n", xtasInfer, refInfer, refInfer / xtasInfer);
+    std::printf("| training, batch 1, torch conv1d (frames/s) | %.0f | - | %.2fx |\n", convTrain, convTrain / refTrain);
+    std::printf("| training, batch 1, fast masks, torch conv1d (frames/s) | %.0f | - | %.2fx |\n", convTrainFast, convTrainFast / refTrain);
+    std::printf("| inference, torch conv1d (ms per 10k frames) | %.1f | %.1f | %.2fx faster |\n", convInfer, refInfer, refInfer / convInfer);
     return 0;
 }

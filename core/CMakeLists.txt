@@ -107,6 +107,7 @@ add_library(xtas_ml STATIC
   ml/asformernet.h ml/asformernet.cpp
   ml/bilstmnet.h ml/bilstmnet.cpp
   ml/fusedlstm.h ml/fusedlstm.cpp
+  ml/gemmconv.h ml/gemmconv.cpp
   ml/segmentationloss.h ml/segmentationloss.cpp
   ml/torchutil.h ml/torchutil.cpp
   ml/modelprobe.h ml/modelprobe.cpp

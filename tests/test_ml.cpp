@@ -240,6 +240,60 @@ private Q_SLOTS:
     // logits and every gradient in training, logits in inference (in chunks of 1024 frames), at
     // batch 1 (training) and more, on 1 frame (no recurrence), a few and many, with 1 and 2
     // layers, with dropout between the layers, and at the paper's size.
+    void dilatedConvolutionEqualsTorch_data()
+    {
+        QTest::addColumn<int>("batch");
+        QTest::addColumn<int>("channels");
+        QTest::addColumn<int>("outputs");
+        QTest::addColumn<int>("frames");
+        QTest::addColumn<int>("dilation");
+        QTest::addColumn<bool>("causal");
+        QTest::newRow("one frame") << 1 << 8 << 8 << 1 << 1 << false;
+        QTest::newRow("dilation past both ends") << 1 << 16 << 8 << 50 << 64 << false;
+        QTest::newRow("causal, dilation past the start") << 1 << 16 << 8 << 50 << 32 << true;
+        QTest::newRow("causal") << 1 << 64 << 64 << 600 << 16 << true;
+        QTest::newRow("batch 3, more outputs than inputs") << 3 << 12 << 20 << 100 << 4 << false;
+        QTest::newRow("causal batch") << 2 << 32 << 32 << 300 << 2 << true;
+        QTest::newRow("paper size") << 1 << 64 << 64 << 2000 << 512 << false;
+    }
+    void dilatedConvolutionEqualsTorch()
+    {
+        QFETCH(int, batch);
+        QFETCH(int, channels);
+        QFETCH(int, outputs);
+        QFETCH(int, frames);
+        QFETCH(int, dilation);
+        QFETCH(bool, causal);
+        const probe::ConvolutionCheck c = probe::dilatedConvolutionAgainstTorch(batch, channels, outputs, frames, dilation, causal, 5);
+        const QString what = QStringLiteral("output %1, input gradient %2, weight gradient %3, bias gradient %4")
+                                 .arg(c.output)
+                                 .arg(c.inputGradient)
+                                 .arg(c.weightGradient)
+                                 .arg(c.biasGradient);
+        qInfo("%s", qPrintable(what));
+        QVERIFY2(c.output < 1e-5 && c.inputGradient < 1e-5 && c.weightGradient < 1e-5 && c.biasGradient < 1e-5, qPrintable(what));
+        QVERIFY(c.frozenWeightRespected);
+    }
+
+    void trainingStepEqualsReferenceConvolution_data()
+    {
+        QTest::addColumn<QString>("arch");
+        QTest::addColumn<bool>("causal");
+        for (const char *arch : {"mstcnpp", "mstcn", "tcn"})
+            QTest::newRow(arch) << QString::fromLatin1(arch) << false;
+        QTest::newRow("mstcn causal") << QStringLiteral("mstcn") << true;
+    }
+    void trainingStepEqualsReferenceConvolution()
+    {
+        QFETCH(QString, arch);
+        QFETCH(bool, causal);
+        ModelConfig c = tiny(arch);
+        c.causal = causal;
+        const probe::TrainingStepCheck r = probe::trainingStepAgainstReferenceConvolution(c, 3, 300);
+        qInfo("loss %g, parameter gradients %g", r.loss, r.parameterGradient);
+        QVERIFY2(r.loss < 1e-5 && r.parameterGradient < 1e-4, qPrintable(QStringLiteral("loss %1, gradients %2").arg(r.loss).arg(r.parameterGradient)));
+    }
+
     void fusedRecurrenceEqualsTorch_data()
     {
         QTest::addColumn<int>("layers");

@@ -21,10 +21,6 @@
 #include <mutex>
 #include <thread>
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
-
 namespace xtas {
 
 namespace {
@@ -79,22 +75,6 @@ Expected<void> tripleField(const QJsonObject &o, const QString &key, const QStri
     for (int c = 0; c < 3; ++c)
         (*out)[std::size_t(c)] = float(values[std::size_t(c)]);
     return {};
-}
-
-// X3D's activations are tens to hundreds of MB per layer. glibc serves blocks above its mmap
-// threshold (at most 32 MB by default) with a fresh mmap and unmaps them on free, so every layer
-// of every batch page-faults its output in again: measured here, that made batch 4 take 4-5x
-// longer than with the memory kept. Keeping freed memory in the heap is process-wide, and the
-// peak stays allocated until exit: the right trade for a feature-extraction job.
-void keepLargeAllocations()
-{
-#if defined(__GLIBC__)
-    static std::once_flag once;
-    std::call_once(once, [] {
-        mallopt(M_MMAP_THRESHOLD, 1 << 30);
-        mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    });
-#endif
 }
 
 } // namespace
@@ -265,7 +245,7 @@ Expected<FeatureExtractor> FeatureExtractor::open(const QString &backbonePath, c
         return makeError(QStringLiteral("%1: the short side %2 is smaller than the crop %3").arg(backbonePath).arg(d.preprocess.shortSide).arg(d.preprocess.crop));
     d.options.crop = d.preprocess.crop;
     d.options.shortSide = d.preprocess.shortSide;
-    keepLargeAllocations();
+    ml::keepFreedMemory();
     try {
         d.module = torch::jit::load(backbonePath.toStdString(), ml::device());
         d.module.eval();

@@ -1,3 +1,4 @@
+#include "ml/gemmconv.h"
 #include "ml/segmentationloss.h"
 #include "ml/segmentationnet.h"
 #include "ml/torchutil.h"
@@ -204,6 +205,91 @@ double bilstmStepSeconds(const ModelConfig &config, int frames, bool fused, int 
         best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
     return best;
+}
+
+namespace {
+double relativeDifference(const torch::Tensor &a, const torch::Tensor &reference)
+{
+    return (a - reference).abs().max().item<double>() / std::max(1e-12, reference.abs().max().item<double>());
+}
+} // namespace
+
+ConvolutionCheck dilatedConvolutionAgainstTorch(int batch, int channels, int outputs, int frames, int dilation, bool causal,
+                                                std::uint64_t seed)
+{
+    torch::manual_seed(seed);
+    const torch::Tensor x0 = torch::randn({batch, channels, frames});
+    const torch::Tensor w0 = torch::randn({outputs, channels, 3}) * 0.2;
+    const torch::Tensor b0 = torch::randn({outputs});
+    const torch::Tensor direction = torch::randn({batch, outputs, frames});
+    struct Pass {
+        torch::Tensor out, gx, gw, gb;
+    };
+    const auto pass = [&](bool reference, bool weightGradient) {
+        ml::setReferenceConvolutions(reference);
+        const torch::Tensor x = x0.clone().requires_grad_(true), w = w0.clone().requires_grad_(weightGradient),
+                            b = b0.clone().requires_grad_(true);
+        Pass p;
+        p.out = ml::dilatedConv1d(x, w, b, dilation, causal);
+        (p.out * direction).sum().backward();
+        p.out = p.out.detach();
+        p.gx = x.grad();
+        p.gw = w.grad();
+        p.gb = b.grad();
+        return p;
+    };
+    const bool wasReference = ml::referenceConvolutions();
+    const Pass gemm = pass(false, true), frozen = pass(false, false), reference = pass(true, true);
+    ml::setReferenceConvolutions(wasReference);
+    ConvolutionCheck c;
+    c.output = relativeDifference(gemm.out, reference.out);
+    c.inputGradient = relativeDifference(gemm.gx, reference.gx);
+    c.weightGradient = relativeDifference(gemm.gw, reference.gw);
+    c.biasGradient = relativeDifference(gemm.gb, reference.gb);
+    c.frozenWeightRespected = !frozen.gw.defined() && frozen.gx.equal(gemm.gx) && frozen.gb.equal(gemm.gb) && frozen.out.equal(gemm.out);
+    return c;
+}
+
+TrainingStepCheck trainingStepAgainstReferenceConvolution(const ModelConfig &config, std::uint64_t seed, int frames)
+{
+    ModelConfig c = config;
+    c.dropout = 0;
+    torch::manual_seed(seed);
+    ml::SegmentationNet net(c);
+    net->train();
+    const torch::Tensor x = torch::randn({1, c.featureDim, frames});
+    const torch::Tensor mask = torch::ones({1, 1, frames});
+    torch::Tensor direction;
+    {
+        torch::NoGradGuard noGrad;
+        direction = torch::randn({std::int64_t(net->forward(x, mask).size()), 1, c.classes, frames});
+    }
+    const auto step = [&](bool reference, std::vector<torch::Tensor> &gradients) {
+        ml::setReferenceConvolutions(reference);
+        net->zero_grad();
+        torch::Tensor loss = torch::zeros({});
+        const std::vector<torch::Tensor> stages = net->forward(x, mask);
+        for (std::size_t s = 0; s < stages.size(); ++s)
+            loss = loss + (stages[s] * direction[std::int64_t(s)]).sum();
+        loss.backward();
+        for (const torch::Tensor &p : net->parameters())
+            gradients.push_back(p.grad().clone());
+        return loss.item<double>();
+    };
+    const bool wasReference = ml::referenceConvolutions();
+    std::vector<torch::Tensor> gemmGradients, referenceGradients;
+    const double gemmLoss = step(false, gemmGradients), referenceLoss = step(true, referenceGradients);
+    ml::setReferenceConvolutions(wasReference);
+    TrainingStepCheck r;
+    r.loss = std::abs(gemmLoss - referenceLoss) / std::max(1e-12, std::abs(referenceLoss));
+    for (std::size_t i = 0; i < gemmGradients.size(); ++i)
+        r.parameterGradient = std::max(r.parameterGradient, relativeDifference(gemmGradients[i], referenceGradients[i]));
+    return r;
+}
+
+void setReferenceConvolutions(bool on)
+{
+    ml::setReferenceConvolutions(on);
 }
 
 } // namespace xtas::probe

@@ -63,4 +63,29 @@ RecurrenceCheck fusedRecurrenceAgainstTorch(const ModelConfig &config, std::uint
 // frames, fused or through torch's LSTM: the fastest of `repeats` (bench/bench_lstm).
 double bilstmStepSeconds(const ModelConfig &config, int frames, bool fused, int repeats);
 
+// The MS-TCN family's dilated convolution (ml/gemmconv.h) against torch's conv1d on the same
+// random input (B, C, T), weight (O, C, 3) and bias: the largest absolute differences of the
+// output and of the gradients of the input, weight and bias (of a fixed random linear function
+// of the output), each relative to the largest magnitude of torch's value. Also whether a
+// frozen weight gets no gradient while the input and bias get the same ones as before.
+struct ConvolutionCheck {
+    double output = 0, inputGradient = 0, weightGradient = 0, biasGradient = 0;
+    bool frozenWeightRespected = false;
+};
+ConvolutionCheck dilatedConvolutionAgainstTorch(int batch, int channels, int outputs, int frames, int dilation, bool causal,
+                                                std::uint64_t seed);
+
+// One training step of a model built from `config` with `seed` (dropout off) on one random
+// video of `frames` frames, through ml/gemmconv.h's convolutions and through torch's conv1d,
+// with a fixed random linear function of every stage's logits as the loss: the loss's relative
+// difference and the largest relative difference of any parameter gradient.
+struct TrainingStepCheck {
+    double loss = 0, parameterGradient = 0;
+};
+TrainingStepCheck trainingStepAgainstReferenceConvolution(const ModelConfig &config, std::uint64_t seed, int frames);
+
+// torch's conv1d in every MS-TCN-family convolution of this process (true) or the matrix
+// products of ml/gemmconv.h (false, the default): bench_engine times both in one run.
+void setReferenceConvolutions(bool on);
+
 } // namespace xtas::probe

@@ -1,9 +1,17 @@
 #include "ml/segmentationnet.h"
+#include "ml/gemmconv.h"
 #include "ml/torchutil.h"
 
 namespace xtas::ml {
 
 namespace {
+// An undefined mask means "no padding": multiplying by a mask of ones would cost a pass over
+// every layer's activations forward and another backward, for the same result.
+torch::Tensor masked(const torch::Tensor &x, const torch::Tensor &mask)
+{
+    return mask.defined() ? x * mask : x;
+}
+
 torch::nn::Conv1d conv(int in, int out, int kernel, int dilation = 1)
 {
     return torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, kernel).dilation(dilation).padding(dilation * (kernel / 2)));
@@ -22,10 +30,7 @@ DilatedConvImpl::DilatedConvImpl(int in, int out, int dilation, bool causal) : m
 
 torch::Tensor DilatedConvImpl::forward(const torch::Tensor &x)
 {
-    if (!m_causal)
-        return m_conv(x);
-    namespace F = torch::nn::functional;
-    return m_conv(F::pad(x, F::PadFuncOptions({2 * m_dilation, 0})));
+    return dilatedConv1d(x, m_conv->weight, m_conv->bias, m_dilation, m_causal);
 }
 
 DualDilatedLayerImpl::DualDilatedLayerImpl(int maps, int layer, int layers, double dropout, bool causal, bool fastMasks)
@@ -39,10 +44,10 @@ DualDilatedLayerImpl::DualDilatedLayerImpl(int maps, int layer, int layers, doub
 
 torch::Tensor DualDilatedLayerImpl::forward(const torch::Tensor &x, const torch::Tensor &mask)
 {
-    torch::Tensor f = m_fusion(torch::cat({m_down(x), m_up(x)}, 1));
+    torch::Tensor f = pointwiseConv1d(torch::cat({m_down(x), m_up(x)}, 1), m_fusion->weight, m_fusion->bias);
     f = torch::relu(f);
     f = m_fastMasks && is_training() ? ml::fastDropout(f, m_dropout->options.p()) : m_dropout(f);
-    return (x + f) * mask;
+    return masked(x + f, mask);
 }
 
 DilatedResidualLayerImpl::DilatedResidualLayerImpl(int maps, int dilation, double dropout, bool causal, bool fastMasks)
@@ -55,9 +60,9 @@ DilatedResidualLayerImpl::DilatedResidualLayerImpl(int maps, int dilation, doubl
 
 torch::Tensor DilatedResidualLayerImpl::forward(const torch::Tensor &x, const torch::Tensor &mask)
 {
-    torch::Tensor f = m_pointwise(torch::relu(m_dilated(x)));
+    torch::Tensor f = pointwiseConv1d(torch::relu(m_dilated(x)), m_pointwise->weight, m_pointwise->bias);
     f = m_fastMasks && is_training() ? ml::fastDropout(f, m_dropout->options.p()) : m_dropout(f);
-    return (x + f) * mask;
+    return masked(x + f, mask);
 }
 
 StageImpl::StageImpl(int inputs, int maps, int classes, int layers, double dropout, bool dualDilated, bool causal, bool fastMasks)
@@ -74,12 +79,12 @@ StageImpl::StageImpl(int inputs, int maps, int classes, int layers, double dropo
 
 torch::Tensor StageImpl::forward(const torch::Tensor &x, const torch::Tensor &mask)
 {
-    torch::Tensor f = m_in(x) * mask;
+    torch::Tensor f = masked(pointwiseConv1d(x, m_in->weight, m_in->bias), mask);
     for (auto &layer : m_dual)
         f = layer(f, mask);
     for (auto &layer : m_residual)
         f = layer(f, mask);
-    return m_out(f) * mask;
+    return masked(pointwiseConv1d(f, m_out->weight, m_out->bias), mask);
 }
 
 SegmentationNetImpl::SegmentationNetImpl(const ModelConfig &config) : m_config(config)
@@ -108,10 +113,11 @@ std::vector<torch::Tensor> SegmentationNetImpl::forward(const torch::Tensor &fea
         return m_asformer(features, mask);
     if (m_bilstm)
         return m_bilstm(features, mask);
+    const torch::Tensor padding = (mask != 1).any().item<bool>() ? mask : torch::Tensor();
     std::vector<torch::Tensor> outputs;
-    outputs.push_back(m_stages.front()(features * mask, mask));
+    outputs.push_back(m_stages.front()(masked(features, padding), padding));
     for (std::size_t s = 1; s < m_stages.size(); ++s)
-        outputs.push_back(m_stages[s](torch::softmax(outputs.back(), 1) * mask, mask));
+        outputs.push_back(m_stages[s](masked(torch::softmax(outputs.back(), 1), padding), padding));
     return outputs;
 }
 

@@ -4,6 +4,7 @@
 // interface (their weights under "asformer." and "bilstm."). Internal to core/ml: includes torch. Every layer output is multiplied by the frame
 // mask, so a zero-padded batch gives the same outputs as each sequence alone.
 // Inputs: features (B, D, T), mask (B, 1, T) of 0/1; output: the logits (B, C, T) of every stage.
+// The stages and layers take an undefined mask for a batch without padding (all ones).
 // A causal net pads its dilated convolutions with 2 x dilation zeros on the left and none on the
 // right, so frame t sees frames t - 2d, t - d and t only.
 

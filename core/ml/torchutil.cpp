@@ -7,6 +7,11 @@
 
 #include <cmath>
 #include <limits>
+#include <mutex>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace xtas::ml {
 
@@ -21,6 +26,17 @@ FloatMatrix toMatrix(const torch::Tensor &t)
     FloatMatrix out(int(c.size(0)), int(c.size(1)));
     std::memcpy(out.mutableData(), c.data_ptr<float>(), sizeof(float) * std::size_t(c.numel()));
     return out;
+}
+
+void keepFreedMemory()
+{
+#if defined(__GLIBC__)
+    static std::once_flag once;
+    std::call_once(once, [] {
+        mallopt(M_MMAP_THRESHOLD, 1 << 30);
+        mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    });
+#endif
 }
 
 namespace {

@@ -16,6 +16,14 @@ namespace xtas::ml {
 // The compute device (ml/device.h: setComputeDevice); CPU unless --device cuda chose CUDA.
 torch::Device device();
 
+// Keeps memory freed by torch in the process (glibc's heap) instead of handing it back to the
+// kernel, for the rest of the process. glibc unmaps freed blocks above its mmap threshold and
+// trims the heap's top, so every new activation of a training step or of an X3D batch would be
+// page-faulted in again: measured here, that made X3D batch 4 take 4-5x longer and an MS-TCN++
+// epoch about 1.5x longer (README, Benchmarks). The peak stays allocated until exit: the right
+// trade for a training or extraction process.
+void keepFreedMemory();
+
 // (1, D, T) float tensor copy of a (D, T) matrix, on the CPU.
 torch::Tensor toTensor(const FloatMatrix &m);
 // A (C, T) matrix copy of a (C, T) or (1, C, T) tensor on any device (copied to the CPU).

@@ -129,6 +129,7 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
                                  const TrainOptions &options, const std::function<void(const TrainProgress &)> &progress,
                                  const std::atomic<bool> *cancel)
 {
+    ml::keepFreedMemory();
     ModelBundle bundle;
     bundle.folder = QFileInfo(options.outDir).absoluteFilePath();
     // One writer per bundle folder: two runs into it would interleave their epochs' files. The lock
