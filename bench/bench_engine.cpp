@@ -2,7 +2,7 @@
 // training throughput (frames per second of an epoch, batch of 1 video, the paper's MS-TCN++
 // 4 x 14 layers x 64 maps) and inference (ms per 10k frames). Also the project's batched training
 // (4 videos per step, masked), which changes the optimisation trajectory and is an option, and
-// the engine with torch's conv1d in its dilated layers instead of ml/gemmconv.h's GEMMs.
+// the engine with torch's conv1d in its layers instead of ml/gemmconv.h's matrix products.
 // Run: build/release/bench/bench_engine [THREADS] [VIDEOS] [FRAMES]
 #include "benchutil.h"
 #include "common/random.h"
@@ -124,7 +124,7 @@ int main(int argc, char **argv)
         return best;
     };
     const double xtasInfer = inferMs();
-    // The same with torch's conv1d in the dilated layers (the path before ml/gemmconv.h).
+    // The same with torch's conv1d in every layer (everything else as above).
     probe::setReferenceConvolutions(true);
     const double convTrain = trainFramesPerSecond(set, 1, dir.filePath(QStringLiteral("conv")), epochs);
     const double convTrainFast = trainFramesPerSecond(set, 1, dir.filePath(QStringLiteral("convfast")), epochs, QStringLiteral("fast"));

@@ -38,6 +38,15 @@ ModelConfig tiny(const QString &arch = QStringLiteral("mstcnpp"))
     return c;
 }
 
+// "name value, name value, ..." for a failure message.
+QString differences(std::initializer_list<std::pair<const char *, double>> values)
+{
+    QStringList parts;
+    for (const auto &[name, value] : values)
+        parts.append(QStringLiteral("%1 %2").arg(QLatin1String(name)).arg(value));
+    return parts.join(QStringLiteral(", "));
+}
+
 FloatMatrix randomFeatures(int D, int T, std::uint64_t seed)
 {
     Rng rng(seed);
@@ -236,10 +245,9 @@ private Q_SLOTS:
         QVERIFY2(words[3].toDouble() < 1e-4, qPrintable(out));
     }
 
-    // The BiLSTM's fused recurrence and hand-written backward through time against torch's LSTM:
-    // logits and every gradient in training, logits in inference (in chunks of 1024 frames), at
-    // batch 1 (training) and more, on 1 frame (no recurrence), a few and many, with 1 and 2
-    // layers, with dropout between the layers, and at the paper's size.
+    // The MS-TCN family's dilated convolution as matrix products (ml/gemmconv.h) against torch's
+    // conv1d: output and gradients, with a frozen weight and without an input gradient, at the
+    // edges (one frame, dilations past both ends), causal, batched and at the paper's size.
     void dilatedConvolutionEqualsTorch_data()
     {
         QTest::addColumn<int>("batch");
@@ -265,35 +273,41 @@ private Q_SLOTS:
         QFETCH(int, dilation);
         QFETCH(bool, causal);
         const probe::ConvolutionCheck c = probe::dilatedConvolutionAgainstTorch(batch, channels, outputs, frames, dilation, causal, 5);
-        const QString what = QStringLiteral("output %1, input gradient %2, weight gradient %3, bias gradient %4")
-                                 .arg(c.output)
-                                 .arg(c.inputGradient)
-                                 .arg(c.weightGradient)
-                                 .arg(c.biasGradient);
+        const QString what = differences({{"output", c.output}, {"input gradient", c.inputGradient},
+                                          {"weight gradient", c.weightGradient}, {"bias gradient", c.biasGradient}});
         qInfo("%s", qPrintable(what));
         QVERIFY2(c.output < 1e-5 && c.inputGradient < 1e-5 && c.weightGradient < 1e-5 && c.biasGradient < 1e-5, qPrintable(what));
-        QVERIFY(c.frozenWeightRespected);
+        QVERIFY(c.partialGradientsAgree);
+        QVERIFY(c.biasUnchanged);
     }
 
     void trainingStepEqualsReferenceConvolution_data()
     {
         QTest::addColumn<QString>("arch");
         QTest::addColumn<bool>("causal");
+        QTest::addColumn<bool>("padded");
         for (const char *arch : {"mstcnpp", "mstcn", "tcn"})
-            QTest::newRow(arch) << QString::fromLatin1(arch) << false;
-        QTest::newRow("mstcn causal") << QStringLiteral("mstcn") << true;
+            QTest::newRow(arch) << QString::fromLatin1(arch) << false << false;
+        QTest::newRow("mstcn causal") << QStringLiteral("mstcn") << true << false;
+        QTest::newRow("mstcnpp padded batch") << QStringLiteral("mstcnpp") << false << true;
+        QTest::newRow("mstcn causal padded batch") << QStringLiteral("mstcn") << true << true;
     }
     void trainingStepEqualsReferenceConvolution()
     {
         QFETCH(QString, arch);
         QFETCH(bool, causal);
+        QFETCH(bool, padded);
         ModelConfig c = tiny(arch);
         c.causal = causal;
-        const probe::TrainingStepCheck r = probe::trainingStepAgainstReferenceConvolution(c, 3, 300);
+        const probe::TrainingStepCheck r = probe::trainingStepAgainstReferenceConvolution(c, 3, 300, padded);
         qInfo("loss %g, parameter gradients %g", r.loss, r.parameterGradient);
         QVERIFY2(r.loss < 1e-5 && r.parameterGradient < 1e-4, qPrintable(QStringLiteral("loss %1, gradients %2").arg(r.loss).arg(r.parameterGradient)));
     }
 
+    // The BiLSTM's fused recurrence and hand-written backward through time against torch's LSTM:
+    // logits and every gradient in training, logits in inference (in chunks of 1024 frames), at
+    // batch 1 (training) and more, on 1 frame (no recurrence), a few and many, with 1 and 2
+    // layers, with dropout between the layers, and at the paper's size.
     void fusedRecurrenceEqualsTorch_data()
     {
         QTest::addColumn<int>("layers");
@@ -322,11 +336,8 @@ private Q_SLOTS:
         c.dropout = dropout;
         const probe::RecurrenceCheck r = probe::fusedRecurrenceAgainstTorch(c, 17, batch, frames);
         QVERIFY(r.fusedRan && r.referenceRan);
-        const QString what = QStringLiteral("logits %1, input gradient %2, parameter gradients %3, inference %4")
-                                 .arg(r.logits)
-                                 .arg(r.inputGradient)
-                                 .arg(r.parameterGradient)
-                                 .arg(r.inferenceLogits);
+        const QString what = differences({{"logits", r.logits}, {"input gradient", r.inputGradient},
+                                          {"parameter gradients", r.parameterGradient}, {"inference", r.inferenceLogits}});
         qInfo("%s", qPrintable(what));
         QVERIFY2(r.logits < 1e-5 && r.inputGradient < 1e-4 && r.parameterGradient < 1e-4 && r.inferenceLogits < 1e-5, qPrintable(what));
         QVERIFY(r.inputGradientIrrelevant);

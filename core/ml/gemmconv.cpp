@@ -40,7 +40,10 @@ public:
         const torch::Tensor xc = x.contiguous();
         const std::int64_t B = xc.size(0), T = xc.size(2), O = weight.size(0);
         const torch::Tensor taps = weight.permute({2, 0, 1}).contiguous(); // (3, O, C): one GEMM-ready matrix per tap
-        torch::Tensor out = bias.view({1, O, 1}).expand({B, O, T}).contiguous();
+        // A fresh buffer, never a view of the bias: at B = T = 1 expand().contiguous() would
+        // return the bias itself and the taps would add into the parameter.
+        torch::Tensor out = torch::empty({B, O, T}, xc.options());
+        out.copy_(bias.view({1, O, 1}));
         for (std::int64_t b = 0; b < B; ++b) {
             const torch::Tensor xb = xc[b];
             torch::Tensor ob = out[b];
@@ -118,7 +121,8 @@ torch::Tensor dilatedConv1d(const torch::Tensor &x, const torch::Tensor &weight,
     TORCH_CHECK(x.dim() == 3 && weight.dim() == 3 && weight.size(2) == 3 && x.size(1) == weight.size(1),
                 "dilated convolution: input (B, C, T) and weight (O, C, 3) expected");
     const bool gemm = !g_reference.load(std::memory_order_relaxed) && x.device().is_cpu() && x.scalar_type() == torch::kFloat
-                      && weight.scalar_type() == torch::kFloat && bias.scalar_type() == torch::kFloat && x.size(2) > 0;
+                      && weight.scalar_type() == torch::kFloat && bias.scalar_type() == torch::kFloat && x.size(0) > 0
+                      && x.size(2) > 0;
     if (!gemm)
         return referenceConv(x, weight, bias, dilation, causal);
     return ShiftedGemmConv::apply(x, weight, bias, int64_t(dilation), causal);

@@ -224,10 +224,11 @@ ConvolutionCheck dilatedConvolutionAgainstTorch(int batch, int channels, int out
     const torch::Tensor direction = torch::randn({batch, outputs, frames});
     struct Pass {
         torch::Tensor out, gx, gw, gb;
+        bool biasUnchanged = false;
     };
-    const auto pass = [&](bool reference, bool weightGradient) {
+    const auto pass = [&](bool reference, bool weightGradient, bool inputGradient) {
         ml::setReferenceConvolutions(reference);
-        const torch::Tensor x = x0.clone().requires_grad_(true), w = w0.clone().requires_grad_(weightGradient),
+        const torch::Tensor x = x0.clone().requires_grad_(inputGradient), w = w0.clone().requires_grad_(weightGradient),
                             b = b0.clone().requires_grad_(true);
         Pass p;
         p.out = ml::dilatedConv1d(x, w, b, dilation, causal);
@@ -236,33 +237,40 @@ ConvolutionCheck dilatedConvolutionAgainstTorch(int batch, int channels, int out
         p.gx = x.grad();
         p.gw = w.grad();
         p.gb = b.grad();
+        p.biasUnchanged = b.detach().equal(b0);
         return p;
     };
     const bool wasReference = ml::referenceConvolutions();
-    const Pass gemm = pass(false, true), frozen = pass(false, false), reference = pass(true, true);
+    const Pass gemm = pass(false, true, true), frozen = pass(false, false, true), first = pass(false, true, false),
+               reference = pass(true, true, true);
     ml::setReferenceConvolutions(wasReference);
     ConvolutionCheck c;
     c.output = relativeDifference(gemm.out, reference.out);
     c.inputGradient = relativeDifference(gemm.gx, reference.gx);
     c.weightGradient = relativeDifference(gemm.gw, reference.gw);
     c.biasGradient = relativeDifference(gemm.gb, reference.gb);
-    c.frozenWeightRespected = !frozen.gw.defined() && frozen.gx.equal(gemm.gx) && frozen.gb.equal(gemm.gb) && frozen.out.equal(gemm.out);
+    c.partialGradientsAgree = frozen.gx.equal(gemm.gx) && frozen.gb.equal(gemm.gb) && first.gw.equal(gemm.gw)
+                              && first.gb.equal(gemm.gb) && frozen.out.equal(gemm.out) && first.out.equal(gemm.out);
+    c.biasUnchanged = gemm.biasUnchanged && frozen.biasUnchanged && first.biasUnchanged;
     return c;
 }
 
-TrainingStepCheck trainingStepAgainstReferenceConvolution(const ModelConfig &config, std::uint64_t seed, int frames)
+TrainingStepCheck trainingStepAgainstReferenceConvolution(const ModelConfig &config, std::uint64_t seed, int frames, bool padded)
 {
     ModelConfig c = config;
     c.dropout = 0;
     torch::manual_seed(seed);
     ml::SegmentationNet net(c);
     net->train();
-    const torch::Tensor x = torch::randn({1, c.featureDim, frames});
-    const torch::Tensor mask = torch::ones({1, 1, frames});
+    const int batch = padded ? 2 : 1;
+    torch::Tensor mask = torch::ones({batch, 1, frames});
+    if (padded)
+        mask[1].slice(1, frames - frames / 3).zero_();
+    const torch::Tensor x = torch::randn({batch, c.featureDim, frames}) * mask;
     torch::Tensor direction;
     {
         torch::NoGradGuard noGrad;
-        direction = torch::randn({std::int64_t(net->forward(x, mask).size()), 1, c.classes, frames});
+        direction = torch::randn({std::int64_t(net->forward(x, mask).size()), batch, c.classes, frames});
     }
     const auto step = [&](bool reference, std::vector<torch::Tensor> &gradients) {
         ml::setReferenceConvolutions(reference);

@@ -66,23 +66,25 @@ double bilstmStepSeconds(const ModelConfig &config, int frames, bool fused, int 
 // The MS-TCN family's dilated convolution (ml/gemmconv.h) against torch's conv1d on the same
 // random input (B, C, T), weight (O, C, 3) and bias: the largest absolute differences of the
 // output and of the gradients of the input, weight and bias (of a fixed random linear function
-// of the output), each relative to the largest magnitude of torch's value. Also whether a
-// frozen weight gets no gradient while the input and bias get the same ones as before.
+// of the output), each relative to the largest magnitude of torch's value. Also whether the
+// other gradients stay the same when the weight or the input needs none (a frozen layer, the
+// first layer), and whether the pass left the bias parameter as it was.
 struct ConvolutionCheck {
     double output = 0, inputGradient = 0, weightGradient = 0, biasGradient = 0;
-    bool frozenWeightRespected = false;
+    bool partialGradientsAgree = false, biasUnchanged = false;
 };
 ConvolutionCheck dilatedConvolutionAgainstTorch(int batch, int channels, int outputs, int frames, int dilation, bool causal,
                                                 std::uint64_t seed);
 
 // One training step of a model built from `config` with `seed` (dropout off) on one random
-// video of `frames` frames, through ml/gemmconv.h's convolutions and through torch's conv1d,
+// video of `frames` frames (padded: a batch of two, the second a third shorter and zero-padded),
+// through ml/gemmconv.h's convolutions and through torch's conv1d,
 // with a fixed random linear function of every stage's logits as the loss: the loss's relative
 // difference and the largest relative difference of any parameter gradient.
 struct TrainingStepCheck {
     double loss = 0, parameterGradient = 0;
 };
-TrainingStepCheck trainingStepAgainstReferenceConvolution(const ModelConfig &config, std::uint64_t seed, int frames);
+TrainingStepCheck trainingStepAgainstReferenceConvolution(const ModelConfig &config, std::uint64_t seed, int frames, bool padded);
 
 // torch's conv1d in every MS-TCN-family convolution of this process (true) or the matrix
 // products of ml/gemmconv.h (false, the default): bench_engine times both in one run.

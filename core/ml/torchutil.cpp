@@ -33,7 +33,10 @@ void keepFreedMemory()
 #if defined(__GLIBC__)
     static std::once_flag once;
     std::call_once(once, [] {
-        mallopt(M_MMAP_THRESHOLD, 1 << 30);
+        // glibc before 2.35 refuses thresholds above 32 MiB (HEAP_MAX / 2 on 64-bit); setting the
+        // trim threshold alone would then freeze the mmap threshold at its 128 KiB default.
+        if (mallopt(M_MMAP_THRESHOLD, 1 << 30) == 0)
+            mallopt(M_MMAP_THRESHOLD, 32 << 20);
         mallopt(M_TRIM_THRESHOLD, 1 << 30);
     });
 #endif
