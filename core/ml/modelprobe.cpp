@@ -120,6 +120,13 @@ std::vector<float> trainingDropout(const QString &masks, double p, int values, s
     return std::vector<float>(flat.data_ptr<float>(), flat.data_ptr<float>() + flat.numel());
 }
 
+namespace {
+double relativeDifference(const torch::Tensor &a, const torch::Tensor &reference)
+{
+    return (a - reference).abs().max().item<double>() / std::max(1e-12, reference.abs().max().item<double>());
+}
+} // namespace
+
 RecurrenceCheck fusedRecurrenceAgainstTorch(const ModelConfig &config, std::uint64_t seed, int batch, int frames)
 {
     torch::manual_seed(seed);
@@ -167,20 +174,17 @@ RecurrenceCheck fusedRecurrenceAgainstTorch(const ModelConfig &config, std::uint
     frozen.requires_grad_(true);
     const torch::Tensor fusedEval = evaluation(true), referenceEval = evaluation(false);
 
-    const auto relative = [](const torch::Tensor &a, const torch::Tensor &b) {
-        return (a - b).abs().max().item<double>() / std::max(1e-12, b.abs().max().item<double>());
-    };
     RecurrenceCheck r;
     r.fusedRan = fused.fused && noInputGradient.fused;
     r.referenceRan = !reference.fused;
-    r.logits = relative(fused.logits, reference.logits);
-    r.inputGradient = relative(fused.inputGradient, reference.inputGradient);
-    r.inferenceLogits = relative(fusedEval, referenceEval);
+    r.logits = relativeDifference(fused.logits, reference.logits);
+    r.inputGradient = relativeDifference(fused.inputGradient, reference.inputGradient);
+    r.inferenceLogits = relativeDifference(fusedEval, referenceEval);
     r.inputGradientIrrelevant = noInputGradient.logits.equal(fused.logits);
     r.frozenWeightRespected = withFrozen.logits.equal(fused.logits);
     const std::vector<torch::Tensor> parameters = net->parameters();
     for (std::size_t i = 0; i < fused.parameterGradients.size(); ++i) {
-        r.parameterGradient = std::max(r.parameterGradient, relative(fused.parameterGradients[i], reference.parameterGradients[i]));
+        r.parameterGradient = std::max(r.parameterGradient, relativeDifference(fused.parameterGradients[i], reference.parameterGradients[i]));
         r.inputGradientIrrelevant = r.inputGradientIrrelevant && noInputGradient.parameterGradients[i].equal(fused.parameterGradients[i]);
         const bool isFrozen = parameters[i].is_same(frozen);
         r.frozenWeightRespected = r.frozenWeightRespected && (isFrozen ? !withFrozen.parameterGradients[i].defined()
@@ -206,13 +210,6 @@ double bilstmStepSeconds(const ModelConfig &config, int frames, bool fused, int 
     }
     return best;
 }
-
-namespace {
-double relativeDifference(const torch::Tensor &a, const torch::Tensor &reference)
-{
-    return (a - reference).abs().max().item<double>() / std::max(1e-12, reference.abs().max().item<double>());
-}
-} // namespace
 
 ConvolutionCheck dilatedConvolutionAgainstTorch(int batch, int channels, int outputs, int frames, int dilation, bool causal,
                                                 std::uint64_t seed)
