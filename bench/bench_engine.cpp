@@ -2,7 +2,8 @@
 // training throughput (frames per second of an epoch, batch of 1 video, the paper's MS-TCN++
 // 4 x 14 layers x 64 maps) and inference (ms per 10k frames). Also the project's batched training
 // (4 videos per step, masked), which changes the optimisation trajectory and is an option, and
-// the engine with torch's conv1d in its layers instead of ml/gemmconv.h's matrix products.
+// the engine with torch's conv1d in its layers instead of ml/gemmconv.h's matrix products, and
+// with the layers' x + dropout(f) as torch's separate operations instead of ml/dropoutresidual.h.
 // Run: build/release/bench/bench_engine [THREADS] [VIDEOS] [FRAMES]
 #include "benchutil.h"
 #include "common/random.h"
@@ -130,6 +131,11 @@ int main(int argc, char **argv)
     const double convTrainFast = trainFramesPerSecond(set, 1, dir.filePath(QStringLiteral("convfast")), epochs, QStringLiteral("fast"));
     const double convInfer = inferMs();
     probe::setReferenceConvolutions(false);
+    // The same with the layers' x + dropout(f) as torch's separate operations (the same bits).
+    probe::setReferenceDropout(true);
+    const double unfusedTrain = trainFramesPerSecond(set, 1, dir.filePath(QStringLiteral("unfused")), epochs);
+    const double unfusedTrainFast = trainFramesPerSecond(set, 1, dir.filePath(QStringLiteral("unfusedfast")), epochs, QStringLiteral("fast"));
+    probe::setReferenceDropout(false);
 
     QProcess py;
     py.start(QStringLiteral("/usr/bin/python3"), {QStringLiteral(XTAS_BENCH_DIR "/mstcn_pytorch.py"), dir.path(),
@@ -152,5 +158,7 @@ int main(int argc, char **argv)
     std::printf("| training, batch 1, torch conv1d (frames/s) | %.0f | - | %.2fx |\n", convTrain, convTrain / refTrain);
     std::printf("| training, batch 1, fast masks, torch conv1d (frames/s) | %.0f | - | %.2fx |\n", convTrainFast, convTrainFast / refTrain);
     std::printf("| inference, torch conv1d (ms per 10k frames) | %.1f | %.1f | %.2fx faster |\n", convInfer, refInfer, refInfer / convInfer);
+    std::printf("| training, batch 1, dropout unfused (frames/s) | %.0f | - | %.2fx |\n", unfusedTrain, unfusedTrain / refTrain);
+    std::printf("| training, batch 1, fast masks, dropout unfused (frames/s) | %.0f | - | %.2fx |\n", unfusedTrainFast, unfusedTrainFast / refTrain);
     return 0;
 }

@@ -108,6 +108,7 @@ add_library(xtas_ml STATIC
   ml/bilstmnet.h ml/bilstmnet.cpp
   ml/fusedlstm.h ml/fusedlstm.cpp
   ml/gemmconv.h ml/gemmconv.cpp
+  ml/dropoutresidual.h ml/dropoutresidual.cpp
   ml/segmentationloss.h ml/segmentationloss.cpp
   ml/torchutil.h ml/torchutil.cpp
   ml/modelprobe.h ml/modelprobe.cpp

@@ -304,6 +304,75 @@ private Q_SLOTS:
         QVERIFY2(r.loss < 1e-5 && r.parameterGradient < 1e-4, qPrintable(QStringLiteral("loss %1, gradients %2").arg(r.loss).arg(r.parameterGradient)));
     }
 
+    // The layers' fused x + dropout(f) (ml/dropoutresidual.h) against the composition of torch's
+    // operations, on the same seed: the same output, gradients and generator state to the bit,
+    // with torch's masks (its Mersenne Twister draws replayed) and with the fast ones, at the
+    // paper's size, at other rates, batched, on a non-contiguous input and on one element.
+    void fusedDropoutResidualEqualsComposition_data()
+    {
+        QTest::addColumn<QString>("masks");
+        QTest::addColumn<double>("p");
+        QTest::addColumn<int>("batch");
+        QTest::addColumn<int>("channels");
+        QTest::addColumn<int>("frames");
+        QTest::addColumn<bool>("transposed");
+        for (const char *masks : {"torch", "fast"}) {
+            const QString m = QString::fromLatin1(masks);
+            QTest::addRow("%s masks, paper size", masks) << m << 0.5 << 1 << 64 << 2000 << false;
+            QTest::addRow("%s masks, p 0.3, batch 2, transposed", masks) << m << 0.3 << 2 << 16 << 500 << true;
+            QTest::addRow("%s masks, p 0.6", masks) << m << 0.6 << 1 << 8 << 999 << false;
+            QTest::addRow("%s masks, one element", masks) << m << 0.5 << 1 << 1 << 1 << false;
+        }
+    }
+    void fusedDropoutResidualEqualsComposition()
+    {
+        QFETCH(QString, masks);
+        QFETCH(double, p);
+        QFETCH(int, batch);
+        QFETCH(int, channels);
+        QFETCH(int, frames);
+        QFETCH(bool, transposed);
+        const probe::DropoutResidualCheck c = probe::fusedDropoutResidualAgainstComposition(masks, p, batch, channels, frames, transposed, 11);
+        QVERIFY(c.sameOutput);
+        QVERIFY(c.sameInputGradient);
+        QVERIFY(c.sameBranchGradient);
+        QVERIFY(c.sameNextDraw);
+        const double n = double(batch) * channels * frames;
+        if (n >= 1000) // five binomial standard deviations
+            QVERIFY2(std::abs(c.droppedFraction - p) < 5 * std::sqrt(p * (1 - p) / n), qPrintable(QString::number(c.droppedFraction)));
+    }
+
+    // Whole trainings through the fused pass and through the composition: the same losses and
+    // the same weights, with both kinds of masks.
+    void fusedDropoutTrainsAsTheComposition()
+    {
+        QTemporaryDir dir;
+        const TrainingSet train = smallSet(3, 2);
+        const auto restore = qScopeGuard([] { probe::setReferenceDropout(false); });
+        for (const char *masks : {"torch", "fast"}) {
+            TrainOptions o;
+            o.config = tiny();
+            o.recipe.epochs = 2;
+            o.recipe.warmupEpochs = 1;
+            o.dropoutMasks = QString::fromLatin1(masks);
+            std::vector<ModelBundle> runs;
+            for (bool reference : {false, true}) {
+                probe::setReferenceDropout(reference);
+                o.outDir = dir.filePath(QStringLiteral("%1-%2").arg(QLatin1String(masks)).arg(reference));
+                auto r = trainModel(train, nullptr, fiveClasses(), o);
+                QVERIFY2(r.ok(), qPrintable(r.error()));
+                runs.push_back(*r);
+            }
+            probe::setReferenceDropout(false);
+            for (int e = 0; e < 2; ++e)
+                QCOMPARE(runs[0].history[e].trainLoss, runs[1].history[e].trainLoss);
+            auto a = Segmenter::load(dir.filePath(QStringLiteral("%1-0").arg(QLatin1String(masks))));
+            auto b = Segmenter::load(dir.filePath(QStringLiteral("%1-1").arg(QLatin1String(masks))));
+            QVERIFY(a.ok() && b.ok());
+            QCOMPARE(maxAbsDiff(*a->logits(train.features[0]), *b->logits(train.features[0])), 0.0);
+        }
+    }
+
     // The BiLSTM's fused recurrence and hand-written backward through time against torch's LSTM:
     // logits and every gradient in training, logits in inference (in chunks of 1024 frames), at
     // batch 1 (training) and more, on 1 frame (no recurrence), a few and many, with 1 and 2

@@ -1,3 +1,4 @@
+#include "ml/dropoutresidual.h"
 #include "ml/gemmconv.h"
 #include "ml/segmentationloss.h"
 #include "ml/segmentationnet.h"
@@ -126,6 +127,38 @@ double relativeDifference(const torch::Tensor &a, const torch::Tensor &reference
     return (a - reference).abs().max().item<double>() / std::max(1e-12, reference.abs().max().item<double>());
 }
 } // namespace
+
+DropoutResidualCheck fusedDropoutResidualAgainstComposition(const QString &masks, double p, int batch, int channels, int frames,
+                                                           bool transposed, std::uint64_t seed)
+{
+    torch::manual_seed(seed);
+    const torch::Tensor x0 = torch::randn({batch, channels, frames});
+    const torch::Tensor f0 = transposed ? torch::randn({batch, frames, channels}).transpose(1, 2) : torch::randn({batch, channels, frames});
+    const torch::Tensor direction = torch::randn({batch, channels, frames});
+    const bool fast = masks == QLatin1String("fast");
+    struct Pass {
+        torch::Tensor out, gx, gf, next;
+    };
+    const auto run = [&](bool reference) {
+        const torch::Tensor x = x0.clone().requires_grad_(true);
+        const torch::Tensor f = f0.detach().requires_grad_(true); // keeps f0's strides
+        torch::manual_seed(seed + 1);
+        ml::setReferenceDropout(reference);
+        const torch::Tensor out = ml::residualDropout(x, f, p, fast);
+        ml::setReferenceDropout(false);
+        const torch::Tensor next = torch::randint(std::numeric_limits<std::int64_t>::max(), {4}, torch::kInt64);
+        (out * direction).sum().backward();
+        return Pass{out.detach(), x.grad(), f.grad(), next};
+    };
+    const Pass fused = run(false), reference = run(true);
+    DropoutResidualCheck c;
+    c.sameOutput = torch::equal(fused.out, reference.out);
+    c.sameInputGradient = torch::equal(fused.gx, reference.gx);
+    c.sameBranchGradient = torch::equal(fused.gf, reference.gf);
+    c.sameNextDraw = torch::equal(fused.next, reference.next);
+    c.droppedFraction = fused.gf.eq(0).to(torch::kDouble).mean().item<double>();
+    return c;
+}
 
 RecurrenceCheck fusedRecurrenceAgainstTorch(const ModelConfig &config, std::uint64_t seed, int batch, int frames)
 {
@@ -295,6 +328,11 @@ TrainingStepCheck trainingStepAgainstReferenceConvolution(const ModelConfig &con
 void setReferenceConvolutions(bool on)
 {
     ml::setReferenceConvolutions(on);
+}
+
+void setReferenceDropout(bool on)
+{
+    ml::setReferenceDropout(on);
 }
 
 } // namespace xtas::probe

@@ -86,8 +86,24 @@ struct TrainingStepCheck {
 };
 TrainingStepCheck trainingStepAgainstReferenceConvolution(const ModelConfig &config, std::uint64_t seed, int frames, bool padded);
 
+// The fused end of a layer in training, ml/dropoutresidual.h's x + dropout(f), against the
+// composition x + torch::dropout(f, p, true) (masks "torch") or x + fastDropout(f, p) ("fast")
+// with the same seed before each: whether the output, the gradients of x and f (of a fixed random
+// linear function of the output) and the generator's next draw are the same bits, and the
+// fraction of f's gradient that the masks dropped. `transposed` gives f as a non-contiguous view.
+struct DropoutResidualCheck {
+    bool sameOutput = false, sameInputGradient = false, sameBranchGradient = false, sameNextDraw = false;
+    double droppedFraction = 0;
+};
+DropoutResidualCheck fusedDropoutResidualAgainstComposition(const QString &masks, double p, int batch, int channels, int frames,
+                                                           bool transposed, std::uint64_t seed);
+
 // torch's conv1d in every MS-TCN-family convolution of this process (true) or the matrix
 // products of ml/gemmconv.h (false, the default): bench_engine times both in one run.
 void setReferenceConvolutions(bool on);
+
+// The composition x + dropout(f) in every MS-TCN-family layer of this process (true) or
+// ml/dropoutresidual.h's fused pass (false, the default): the same bits, bench_engine times both.
+void setReferenceDropout(bool on);
 
 } // namespace xtas::probe

@@ -1,4 +1,5 @@
 #include "ml/segmentationnet.h"
+#include "ml/dropoutresidual.h"
 #include "ml/gemmconv.h"
 #include "ml/torchutil.h"
 
@@ -46,8 +47,7 @@ torch::Tensor DualDilatedLayerImpl::forward(const torch::Tensor &x, const torch:
 {
     torch::Tensor f = pointwiseConv1d(torch::cat({m_down(x), m_up(x)}, 1), m_fusion->weight, m_fusion->bias);
     f = torch::relu(f);
-    f = m_fastMasks && is_training() ? ml::fastDropout(f, m_dropout->options.p()) : m_dropout(f);
-    return masked(x + f, mask);
+    return masked(is_training() ? residualDropout(x, f, m_dropout->options.p(), m_fastMasks) : x + f, mask);
 }
 
 DilatedResidualLayerImpl::DilatedResidualLayerImpl(int maps, int dilation, double dropout, bool causal, bool fastMasks)
@@ -61,8 +61,7 @@ DilatedResidualLayerImpl::DilatedResidualLayerImpl(int maps, int dilation, doubl
 torch::Tensor DilatedResidualLayerImpl::forward(const torch::Tensor &x, const torch::Tensor &mask)
 {
     torch::Tensor f = pointwiseConv1d(torch::relu(m_dilated(x)), m_pointwise->weight, m_pointwise->bias);
-    f = m_fastMasks && is_training() ? ml::fastDropout(f, m_dropout->options.p()) : m_dropout(f);
-    return masked(x + f, mask);
+    return masked(is_training() ? residualDropout(x, f, m_dropout->options.p(), m_fastMasks) : x + f, mask);
 }
 
 StageImpl::StageImpl(int inputs, int maps, int classes, int layers, double dropout, bool dualDilated, bool causal, bool fastMasks)

@@ -90,18 +90,21 @@ Expected<void> loadArchive(const std::function<void(torch::serialize::InputArchi
 
 } // namespace
 
+FastDropoutDraws fastDropoutDraws(std::int64_t n, double p, const torch::Device &device)
+{
+    // Full 64-bit draws (from = min, no upper bound), seen as four uint16 each; int16 here, so
+    // compare against the threshold shifted by 32768.
+    torch::Tensor bits = torch::empty({(n + 3) / 4}, torch::dtype(torch::kInt64).device(device))
+                             .random_(std::numeric_limits<std::int64_t>::min(), c10::optional<std::int64_t>());
+    return {bits.view(torch::kInt16).narrow(0, 0, n), int(std::lround((1.0 - p) * 65536.0)) - 32768}; // P(u < keepBelow) = 1 - p
+}
+
 torch::Tensor fastDropout(const torch::Tensor &x, double p)
 {
     if (p <= 0)
         return x;
-    const std::int64_t n = x.numel();
-    // Full 64-bit draws (from = min, no upper bound), seen as four uint16 each; int16 here, so
-    // compare against the threshold shifted by 32768.
-    torch::Tensor bits = torch::empty({(n + 3) / 4}, torch::dtype(torch::kInt64).device(x.device()))
-                             .random_(std::numeric_limits<std::int64_t>::min(), c10::optional<std::int64_t>());
-    const torch::Tensor u = bits.view(torch::kInt16).narrow(0, 0, n).view(x.sizes());
-    const int keepBelow = int(std::lround((1.0 - p) * 65536.0)) - 32768; // P(u < keepBelow) = 1 - p
-    const torch::Tensor keep = u.lt(keepBelow);
+    const FastDropoutDraws draws = fastDropoutDraws(x.numel(), p, x.device());
+    const torch::Tensor keep = draws.u.view(x.sizes()).lt(draws.keepBelow);
     return x * keep.to(x.scalar_type()).mul_(1.0 / (1.0 - p));
 }
 

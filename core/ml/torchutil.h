@@ -34,6 +34,14 @@ FloatMatrix toMatrix(const torch::Tensor &t);
 // several times cheaper on CPU, where torch's bernoulli_ draws one 32-bit number per element.
 torch::Tensor fastDropout(const torch::Tensor &x, double p);
 
+// fastDropout's draws for n elements: u (n int16, uniform, the uint16 draws shifted by -32768)
+// and the threshold: element i is kept iff u[i] < keepBelow.
+struct FastDropoutDraws {
+    torch::Tensor u;
+    int keepBelow = 0;
+};
+FastDropoutDraws fastDropoutDraws(std::int64_t n, double p, const torch::Device &device);
+
 // Writes a module's (or an optimizer's) state atomically (never a torn file) and returns the
 // SHA-256 (hex) of what was written, for model.json to record.
 Expected<QString> saveModule(const torch::nn::Module &module, const QString &path);

@@ -1,0 +1,201 @@
+#include "ml/dropoutresidual.h"
+#include "ml/torchutil.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <ATen/Parallel.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+namespace xtas::ml {
+
+namespace {
+std::atomic<bool> g_reference{false};
+
+// Elements per task of at::parallel_for: a few pages of each operand.
+constexpr std::int64_t kGrain = 1 << 15;
+
+// at::mt19937 (ATen/core/MT19937RNGEngine.h) drawing whole runs of words at once: the engine's
+// operator() costs several times the recurrence itself, one word at a time with its state in
+// members that the compiler reloads after every byte the caller stores. The same recurrence and
+// the same bookkeeping (left_, next_), so the same words and the same state afterwards.
+class BulkMersenneTwister {
+public:
+    explicit BulkMersenneTwister(const at::mt19937 &engine) : m_pod(engine.data()) {}
+
+    // The next `count` words, as `count` calls of at::mt19937::operator() would return them.
+    void fill(std::uint32_t *out, std::int64_t count)
+    {
+        while (count > 0) {
+            if (m_pod.left_ == 1) { // the call that regenerates the state returns its first word
+                nextState();
+                *out++ = temper(m_pod.state_[0]);
+                m_pod.next_ = 1;
+                --count;
+                continue;
+            }
+            const std::int64_t take = std::min<std::int64_t>(m_pod.left_ - 1, count);
+            const std::uint32_t *s = m_pod.state_.data() + m_pod.next_;
+            for (std::int64_t j = 0; j < take; ++j)
+                out[j] = temper(s[j]);
+            m_pod.left_ -= int(take);
+            m_pod.next_ += std::uint32_t(take);
+            out += take;
+            count -= take;
+        }
+    }
+
+    at::mt19937 engine() const
+    {
+        at::mt19937 e;
+        e.set_data(m_pod);
+        return e;
+    }
+
+private:
+    static constexpr int N = at::MERSENNE_STATE_N, M = at::MERSENNE_STATE_M;
+    static std::uint32_t temper(std::uint32_t y)
+    {
+        y ^= (y >> 11);
+        y ^= (y << 7) & 0x9d2c5680u;
+        y ^= (y << 15) & 0xefc60000u;
+        y ^= (y >> 18);
+        return y;
+    }
+    static std::uint32_t twist(std::uint32_t u, std::uint32_t v)
+    {
+        return (((u & at::UMASK) | (v & at::LMASK)) >> 1) ^ ((v & 1u) ? at::MATRIX_A : 0u);
+    }
+    void nextState()
+    {
+        std::uint32_t *p = m_pod.state_.data();
+        for (int j = 0; j < N - M; ++j)
+            p[j] = p[j + M] ^ twist(p[j], p[j + 1]);
+        for (int j = N - M; j < N - 1; ++j)
+            p[j] = p[j + M - N] ^ twist(p[j], p[j + 1]);
+        p[N - 1] = p[M - 1] ^ twist(p[N - 1], p[0]);
+        m_pod.left_ = N;
+        m_pod.next_ = 0;
+    }
+
+    at::mt19937_data_pod m_pod;
+};
+
+// torch::dropout on the CPU (LibTorch 1.13, without MKL): noise.bernoulli_(1 - p), a serial loop
+// over the elements in order, each kept iff the low 53 bits of the generator's random64() (two
+// engine draws, the first the high word) over 2^53 are below 1 - p; then noise.div_(1 - p) in float.
+// Drawn here from a copy of the default generator's engine, which is handed back afterwards.
+// test_ml::fusedDropoutResidualEqualsComposition checks the bits against torch::dropout itself.
+torch::Tensor torchDropoutKeep(std::int64_t n, double p)
+{
+    torch::Tensor keep = torch::empty({n}, torch::kUInt8);
+    std::uint8_t *k = keep.data_ptr<std::uint8_t>();
+    // (v & (2^53 - 1)) * 2^-53 < q, both sides exact: the integer below q * 2^53 (exact too).
+    constexpr std::uint64_t mask53 = (std::uint64_t(1) << 53) - 1;
+    const auto below = std::uint64_t(std::ceil((1.0 - p) * double(std::uint64_t(1) << 53)));
+    auto *generator = at::check_generator<at::CPUGeneratorImpl>(at::detail::getDefaultCPUGenerator());
+    std::lock_guard<std::mutex> lock(generator->mutex_);
+    BulkMersenneTwister engine(generator->engine());
+    constexpr std::int64_t chunk = 2048;
+    std::uint32_t words[2 * chunk];
+    for (std::int64_t i0 = 0; i0 < n; i0 += chunk) {
+        const std::int64_t m = std::min(chunk, n - i0);
+        engine.fill(words, 2 * m);
+        for (std::int64_t i = 0; i < m; ++i)
+            k[i0 + i] = std::uint8_t((((std::uint64_t(words[2 * i]) << 32) | words[2 * i + 1]) & mask53) < below);
+    }
+    generator->set_engine(engine.engine());
+    return keep;
+}
+
+// out = a + b * (kept(i) ? scale : 0): dropout's mask value times f, then the add, in that order
+// (the build does not contract it into an FMA: x86-64 baseline).
+template <typename Kept>
+void addMasked(const float *a, const float *b, Kept kept, float scale, float *out, std::int64_t n)
+{
+    at::parallel_for(0, n, kGrain, [&](std::int64_t begin, std::int64_t end) {
+        for (std::int64_t i = begin; i < end; ++i) {
+            const float m = kept(i) ? scale : 0.0f;
+            out[i] = a[i] + b[i] * m;
+        }
+    });
+}
+
+// out = g * (kept(i) ? scale : 0): the multiply's backward pass with the same mask value.
+template <typename Kept>
+void scaleMasked(const float *g, Kept kept, float scale, float *out, std::int64_t n)
+{
+    at::parallel_for(0, n, kGrain, [&](std::int64_t begin, std::int64_t end) {
+        for (std::int64_t i = begin; i < end; ++i)
+            out[i] = g[i] * (kept(i) ? scale : 0.0f);
+    });
+}
+
+// The saved mask: torch's as bytes (1 = kept), or the fast masks' 16-bit draws and threshold.
+template <typename F>
+void withMask(const torch::Tensor &mask, int keepBelow, F &&f)
+{
+    if (mask.scalar_type() == torch::kUInt8) {
+        const std::uint8_t *k = mask.data_ptr<std::uint8_t>();
+        f([k](std::int64_t i) { return k[i] != 0; });
+    } else {
+        const std::int16_t *u = mask.data_ptr<std::int16_t>();
+        f([u, keepBelow](std::int64_t i) { return u[i] < keepBelow; });
+    }
+}
+
+class ResidualDropout : public torch::autograd::Function<ResidualDropout> {
+public:
+    static torch::Tensor forward(torch::autograd::AutogradContext *ctx, const torch::Tensor &x, const torch::Tensor &f, double p, bool fastMasks)
+    {
+        const torch::Tensor xc = x.contiguous(), fc = f.contiguous();
+        const std::int64_t n = fc.numel();
+        torch::Tensor mask;
+        int keepBelow = 0;
+        float scale = 0;
+        if (fastMasks) {
+            const FastDropoutDraws draws = fastDropoutDraws(n, p, fc.device());
+            mask = draws.u;
+            keepBelow = draws.keepBelow;
+            scale = float(1.0 / (1.0 - p)); // what mul_(1.0 / (1.0 - p)) makes of it in float
+        } else {
+            mask = torchDropoutKeep(n, p);
+            scale = 1.0f / float(1.0 - p); // div_(1 - p) of a float 1
+        }
+        torch::Tensor out = torch::empty_like(fc);
+        withMask(mask, keepBelow, [&](auto kept) { addMasked(xc.data_ptr<float>(), fc.data_ptr<float>(), kept, scale, out.data_ptr<float>(), n); });
+        ctx->save_for_backward({mask});
+        ctx->saved_data["keepBelow"] = std::int64_t(keepBelow);
+        ctx->saved_data["scale"] = double(scale);
+        return out;
+    }
+
+    static torch::autograd::variable_list backward(torch::autograd::AutogradContext *ctx, torch::autograd::variable_list grads)
+    {
+        const torch::Tensor mask = ctx->get_saved_variables()[0];
+        const int keepBelow = int(ctx->saved_data["keepBelow"].toInt());
+        const auto scale = float(ctx->saved_data["scale"].toDouble());
+        const torch::Tensor g = grads[0].contiguous();
+        torch::Tensor gf = torch::empty_like(g);
+        withMask(mask, keepBelow, [&](auto kept) { scaleMasked(g.data_ptr<float>(), kept, scale, gf.data_ptr<float>(), g.numel()); });
+        return {grads[0], gf, torch::Tensor(), torch::Tensor()};
+    }
+};
+} // namespace
+
+torch::Tensor residualDropout(const torch::Tensor &x, const torch::Tensor &f, double p, bool fastMasks)
+{
+    if (p <= 0 || f.numel() == 0)
+        return x + f;
+    const bool fused = !g_reference.load() && x.device().is_cpu() && f.device().is_cpu() && x.scalar_type() == torch::kFloat
+                       && f.scalar_type() == torch::kFloat && x.sizes() == f.sizes();
+    if (!fused)
+        return x + (fastMasks ? fastDropout(f, p) : torch::dropout(f, p, true));
+    return ResidualDropout::apply(x, f, p, fastMasks);
+}
+
+void setReferenceDropout(bool on) { g_reference.store(on); }
+bool referenceDropout() { return g_reference.load(); }
+
+} // namespace xtas::ml
