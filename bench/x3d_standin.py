@@ -5,16 +5,22 @@ Swish, BatchNorm), stem and stages only (blocks[0..4], 192 channels at s5) + glo
 pooling, written out in plain PyTorch with RANDOM weights, traced like tools/export_x3d.py does.
 
 Its features are meaningless; it exists so the benchmark measures what the real backbone costs on
-this CPU without pytorchvideo or the Kinetics weights. Not run by CI.
+this CPU without pytorchvideo or the Kinetics weights. Not run by CI. Its depthwise 3-D
+convolutions are traced as 2-D ones (tools/depthwise2d.py), as tools/export_x3d.py does;
+--depthwise 3d keeps torch's conv3d, to compare.
 
-    /usr/bin/python3 bench/x3d_standin.py /tmp/x3d_standin.pt [--crop 224]
+    /usr/bin/python3 bench/x3d_standin.py /tmp/x3d_standin.pt [--crop 224] [--depthwise 2d|3d]
 """
 import argparse
 import json
 import os
+import sys
 
 import torch
 from torch import nn
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+from depthwise2d import replace_depthwise  # noqa: E402
 
 
 def round_width(width, multiplier, min_width=8, divisor=8):
@@ -105,20 +111,29 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("out")
     ap.add_argument("--crop", type=int, default=224)
+    ap.add_argument("--depthwise", choices=("2d", "3d"), default="2d")
     args = ap.parse_args()
     torch.manual_seed(0)
     net = Features().eval()
-    example = torch.zeros(1, 3, 16, args.crop, args.crop)
-    with torch.no_grad():
-        traced = torch.jit.trace(net, example)
-        y = traced(torch.randn(2, 3, 16, args.crop, args.crop))
-    assert tuple(y.shape) == (2, 192), y.shape
     params = sum(p.numel() for p in net.parameters())
+    probe = torch.randn(2, 3, 16, args.crop, args.crop)
+    with torch.no_grad():
+        reference = net(probe)
+        if args.depthwise == "2d":
+            swapped = replace_depthwise(net)
+            print(f"{swapped} depthwise convolutions as 2-D ones; features differ from conv3d's by "
+                  f"{((net(probe) - reference).abs().max() / reference.abs().max()).item():.1e} relative")
+        example = torch.zeros(1, 3, 16, args.crop, args.crop)
+        traced = torch.jit.trace(net, example)
+        y = traced(probe)
+    assert tuple(y.shape) == (2, 192), y.shape
+    assert ((y - reference).abs().max() / reference.abs().max()).item() < 1e-4
     tmp = args.out + ".partial"
     traced.save(tmp)
     os.replace(tmp, args.out)
     meta = {"schema": "xtas-backbone", "schema_version": 1, "model": "x3d_m-architecture-random-weights",
             "weights": "RANDOM (benchmark stand-in: features are meaningless)", "parameters": params,
+            "depthwise": args.depthwise,
             "clip_length": 16, "output_dim": 192, "input": [1, 3, 16, args.crop, args.crop],
             "preprocessing": {"color": "rgb", "scale": 255, "mean": [0.45] * 3, "std": [0.225] * 3,
                               "short_side": 256 if args.crop <= 256 else args.crop, "crop": args.crop}}

@@ -14,6 +14,10 @@ eval mode on a (1, 3, 16, CROP, CROP) clip and saves it as TorchScript, with a J
 Without internet on that machine, download the weights first
 (https://dl.fbaipublicfiles.com/pytorchvideo/model_zoo/kinetics/X3D_M.pyth) and pass
 --weights X3D_M.pyth. The xtas programs themselves never download anything.
+
+The depthwise 3-D convolutions are exported as 2-D ones over the frames (tools/depthwise2d.py:
+the same features within float32 rounding, about 2.5x faster on the CPU, README, Benchmarks);
+--depthwise 3d keeps torch's conv3d.
 """
 import argparse
 import json
@@ -21,6 +25,9 @@ import os
 import sys
 
 import torch
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from depthwise2d import replace_depthwise  # noqa: E402
 
 MEAN = [0.45, 0.45, 0.45]
 STD = [0.225, 0.225, 0.225]
@@ -65,6 +72,8 @@ def main():
     ap.add_argument("--crop", type=int, default=224, help="spatial size traced and recorded (224, or 256 as docs/method.md allows)")
     ap.add_argument("--short-side", type=int, default=256, help="short side before the centre crop, recorded in the JSON (256)")
     ap.add_argument("--weights", help="a local X3D_M.pyth instead of downloading it")
+    ap.add_argument("--depthwise", choices=("2d", "3d"), default="2d",
+                    help="depthwise convolutions as 2-D ones over the frames (2d, faster on the CPU) or torch's conv3d (3d)")
     args = ap.parse_args()
     if args.short_side < args.crop:
         sys.exit(f"export_x3d.py: --short-side {args.short_side} is smaller than --crop {args.crop}")
@@ -74,16 +83,22 @@ def main():
     for p in features.parameters():
         p.requires_grad_(False)
     example = torch.zeros(1, 3, 16, args.crop, args.crop)
+    probe = torch.randn(2, 3, 16, args.crop, args.crop)
     with torch.no_grad():
+        # The eager network as pytorchvideo builds it: what the traced module must equal, also
+        # for another batch size, whichever depthwise convolutions it traces.
+        eager = features(probe)
+        if args.depthwise == "2d":
+            swapped = replace_depthwise(features)
+            print(f"{swapped} depthwise convolutions exported as 2-D ones")
         traced = torch.jit.trace(features, example)
-        # The traced module must equal the eager one, also for another batch size.
-        probe = torch.randn(2, 3, 16, args.crop, args.crop)
-        eager, script = features(probe), traced(probe)
+        script = traced(probe)
     if tuple(script.shape) != (2, 192):
         sys.exit(f"export_x3d.py: the traced backbone returns {tuple(script.shape)}, expected (2, 192)")
     diff = (eager - script).abs().max().item()
     if diff > 1e-4:
         sys.exit(f"export_x3d.py: traced and eager outputs differ by {diff}")
+    print(f"traced features differ from the eager network's by {diff:.1e} (largest magnitude {eager.abs().max().item():.3g})")
 
     import pytorchvideo
     meta = {
@@ -92,6 +107,7 @@ def main():
         "model": "x3d_m",
         "weights": args.weights or "pytorchvideo hub x3d_m(pretrained=True), Kinetics-400",
         "layers": "blocks[0..4] (s5) + mean over (T, H, W)",
+        "depthwise": args.depthwise,
         "input": [1, 3, 16, args.crop, args.crop],
         "clip_length": 16,
         "output_dim": 192,
