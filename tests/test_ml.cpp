@@ -306,8 +306,9 @@ private Q_SLOTS:
 
     // The layers' fused x + dropout(f) (ml/dropoutresidual.h) against the composition of torch's
     // operations, on the same seed: the same output, gradients and generator state to the bit,
-    // with torch's masks (its Mersenne Twister draws replayed) and with the fast ones, at the
-    // paper's size, at other rates, batched, on a non-contiguous input and on one element.
+    // with torch's masks (its Mersenne Twister draws replayed, starting mid-way through its state)
+    // and with the fast ones, at the paper's size, at other rates, batched, on non-contiguous
+    // inputs and on one element.
     void fusedDropoutResidualEqualsComposition_data()
     {
         QTest::addColumn<QString>("masks");
@@ -333,6 +334,8 @@ private Q_SLOTS:
         QFETCH(int, frames);
         QFETCH(bool, transposed);
         const probe::DropoutResidualCheck c = probe::fusedDropoutResidualAgainstComposition(masks, p, batch, channels, frames, transposed, 11);
+        QVERIFY(c.fusedRan);
+        QVERIFY(c.referenceRan);
         QVERIFY(c.sameOutput);
         QVERIFY(c.sameInputGradient);
         QVERIFY(c.sameBranchGradient);

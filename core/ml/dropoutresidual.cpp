@@ -186,10 +186,10 @@ public:
 
 torch::Tensor residualDropout(const torch::Tensor &x, const torch::Tensor &f, double p, bool fastMasks)
 {
-    if (p <= 0 || f.numel() == 0)
-        return x + f;
-    const bool fused = !g_reference.load() && x.device().is_cpu() && f.device().is_cpu() && x.scalar_type() == torch::kFloat
-                       && f.scalar_type() == torch::kFloat && x.sizes() == f.sizes();
+    // Rates outside (0, 1) take the composition: torch's checks and torch's special cases (no
+    // draws at p = 0 or 1) apply as they are.
+    const bool fused = p > 0 && p < 1 && f.numel() > 0 && !g_reference.load() && x.device().is_cpu() && f.device().is_cpu()
+                       && x.scalar_type() == torch::kFloat && f.scalar_type() == torch::kFloat && x.sizes() == f.sizes();
     if (!fused)
         return x + (fastMasks ? fastDropout(f, p) : torch::dropout(f, p, true));
     return ResidualDropout::apply(x, f, p, fastMasks);

@@ -13,7 +13,8 @@ namespace xtas::ml {
 
 // x + dropout(f, p) in training for x and f of one shape, differentiable in both: the same bits as
 // x + torch::dropout(f, p, true) (fastMasks false) or x + fastDropout(f, p) (true), which it
-// computes instead for tensors that are not float32 on the CPU.
+// computes instead for tensors that are not float32 on the CPU and for p outside (0, 1). Its
+// backward pass is not itself differentiable (no double backward; training never needs one).
 torch::Tensor residualDropout(const torch::Tensor &x, const torch::Tensor &f, double p, bool fastMasks);
 
 // The composition above for every input instead: the reference path, for tests and bench_engine.

@@ -132,26 +132,30 @@ DropoutResidualCheck fusedDropoutResidualAgainstComposition(const QString &masks
                                                            bool transposed, std::uint64_t seed)
 {
     torch::manual_seed(seed);
-    const torch::Tensor x0 = torch::randn({batch, channels, frames});
-    const torch::Tensor f0 = transposed ? torch::randn({batch, frames, channels}).transpose(1, 2) : torch::randn({batch, channels, frames});
+    const auto draw = [&] { return transposed ? torch::randn({batch, frames, channels}).transpose(1, 2) : torch::randn({batch, channels, frames}); };
+    const torch::Tensor x0 = draw(), f0 = draw();
     const torch::Tensor direction = torch::randn({batch, channels, frames});
     const bool fast = masks == QLatin1String("fast");
     struct Pass {
         torch::Tensor out, gx, gf, next;
+        std::string node;
     };
     const auto run = [&](bool reference) {
-        const torch::Tensor x = x0.clone().requires_grad_(true);
-        const torch::Tensor f = f0.detach().requires_grad_(true); // keeps f0's strides
+        const torch::Tensor x = x0.detach().requires_grad_(true); // both keep their strides
+        const torch::Tensor f = f0.detach().requires_grad_(true);
         torch::manual_seed(seed + 1);
+        (void)torch::rand({333}); // 333 single words: the engine mid-way through its state
         ml::setReferenceDropout(reference);
         const torch::Tensor out = ml::residualDropout(x, f, p, fast);
         ml::setReferenceDropout(false);
         const torch::Tensor next = torch::randint(std::numeric_limits<std::int64_t>::max(), {4}, torch::kInt64);
         (out * direction).sum().backward();
-        return Pass{out.detach(), x.grad(), f.grad(), next};
+        return Pass{out.detach(), x.grad(), f.grad(), next, out.grad_fn() ? out.grad_fn()->name() : std::string()};
     };
     const Pass fused = run(false), reference = run(true);
     DropoutResidualCheck c;
+    c.fusedRan = fused.node.find("ResidualDropout") != std::string::npos;
+    c.referenceRan = reference.node.find("ResidualDropout") == std::string::npos && !reference.node.empty();
     c.sameOutput = torch::equal(fused.out, reference.out);
     c.sameInputGradient = torch::equal(fused.gx, reference.gx);
     c.sameBranchGradient = torch::equal(fused.gf, reference.gf);

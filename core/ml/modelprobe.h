@@ -88,10 +88,12 @@ TrainingStepCheck trainingStepAgainstReferenceConvolution(const ModelConfig &con
 
 // The fused end of a layer in training, ml/dropoutresidual.h's x + dropout(f), against the
 // composition x + torch::dropout(f, p, true) (masks "torch") or x + fastDropout(f, p) ("fast")
-// with the same seed before each: whether the output, the gradients of x and f (of a fixed random
-// linear function of the output) and the generator's next draw are the same bits, and the
-// fraction of f's gradient that the masks dropped. `transposed` gives f as a non-contiguous view.
+// with the same seed and then 333 draws before each (the engine mid-way through its state):
+// whether each pass took its path, whether the output, the gradients of x and f (of a fixed
+// random linear function of the output) and the generator's next draw are the same bits, and the
+// fraction of f's gradient that the masks dropped. `transposed` gives x and f as non-contiguous views.
 struct DropoutResidualCheck {
+    bool fusedRan = false, referenceRan = false;
     bool sameOutput = false, sameInputGradient = false, sameBranchGradient = false, sameNextDraw = false;
     double droppedFraction = 0;
 };
