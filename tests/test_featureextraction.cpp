@@ -169,6 +169,28 @@ bool havePythonTorch()
     return have;
 }
 
+// The largest |a - b| relative to the largest |b| (both of one shape).
+double relativeDifference(const FloatMatrix &a, const FloatMatrix &b)
+{
+    double diff = 0, scale = 1e-30;
+    for (std::int64_t i = 0; i < std::int64_t(a.rows()) * a.cols(); ++i) {
+        diff = std::max(diff, double(std::abs(a.data()[i] - b.data()[i])));
+        scale = std::max(scale, double(std::abs(b.data()[i])));
+    }
+    return diff / scale;
+}
+
+// Runs /usr/bin/python3 with `args`: empty when it succeeded, else what it printed.
+QString runPython(const QStringList &args)
+{
+    QProcess p;
+    p.setProcessChannelMode(QProcess::MergedChannels);
+    p.start(QStringLiteral("/usr/bin/python3"), args);
+    if (p.waitForFinished(900000) && p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0)
+        return {};
+    return QStringLiteral("python3 %1 failed: %2").arg(args.join(QLatin1Char(' ')), QString::fromUtf8(p.readAll()));
+}
+
 } // namespace
 
 class TestFeatureExtraction : public QObject {
@@ -192,6 +214,7 @@ private Q_SLOTS:
     void everyInterpolates();
     void clipEndFeaturesUseOnlyThePast();
     void pools5dOutput();
+    void depthwiseExportMatchesConv3d();
     void readsBackboneJson();
     void badInputs();
     void cancel();
@@ -552,6 +575,39 @@ void TestFeatureExtraction::clipEndFeaturesUseOnlyThePast()
     QCOMPARE(info.value(QStringLiteral("placement")).toString(), QStringLiteral("end"));
     QCOMPARE(info.value(QStringLiteral("stride")).toInt(), 2);
     QCOMPARE(info.value(QStringLiteral("every")).toInt(), 1);
+}
+
+// tools/depthwise2d.py, how tools/export_x3d.py writes X3D's depthwise convolutions (as 2-D ones
+// over the frames): its own check of every eligible kind against conv3d, then the X3D-M stand-in
+// exported both ways and run by the extractor on the same video, at batch 1 and 3: the same
+// features within float32 rounding.
+void TestFeatureExtraction::depthwiseExportMatchesConv3d()
+{
+    REQUIRE_ENCODER();
+    if (!havePythonTorch())
+        QSKIP("/usr/bin/python3 has no torch (apt install python3-torch): the depthwise export is not checked");
+    QString failure = runPython({QStringLiteral(XTAS_SOURCE_DIR "/tests/check_depthwise2d.py")});
+    QVERIFY2(failure.isEmpty(), qPrintable(failure));
+    const QString standIn = QStringLiteral(XTAS_SOURCE_DIR "/bench/x3d_standin.py");
+    const QString planar = path(QStringLiteral("x3d_2d.pt")), volumetric = path(QStringLiteral("x3d_3d.pt"));
+    failure = runPython({standIn, planar, QStringLiteral("--crop"), QStringLiteral("32")});
+    QVERIFY2(failure.isEmpty(), qPrintable(failure));
+    failure = runPython({standIn, volumetric, QStringLiteral("--crop"), QStringLiteral("32"), QStringLiteral("--depthwise"), QStringLiteral("3d")});
+    QVERIFY2(failure.isEmpty(), qPrintable(failure));
+    auto reference = FeatureExtractor::open(volumetric, small(1, 1));
+    auto one = FeatureExtractor::open(planar, small(1, 1));
+    auto three = FeatureExtractor::open(planar, small(1, 3));
+    QVERIFY2(reference.ok() && one.ok() && three.ok(), qPrintable(reference.error() + one.error() + three.error()));
+    const auto r = reference->extract(m_video), a = one->extract(m_video), b = three->extract(m_video);
+    QVERIFY2(r.ok() && a.ok() && b.ok(), qPrintable(r.error() + a.error() + b.error()));
+    QCOMPARE(a->rows(), 192);
+    QCOMPARE(a->cols(), 30);
+    QCOMPARE(r->cols(), 30);
+    QCOMPARE(b->cols(), 30);
+    const double byExport = relativeDifference(*a, *r), byBatch = relativeDifference(*b, *a);
+    qInfo("2-D against 3-D export %.1e, batch 3 against 1 %.1e (relative)", byExport, byBatch);
+    QVERIFY2(byExport < 1e-5, qPrintable(QString::number(byExport)));
+    QVERIFY2(byBatch < 1e-5, qPrintable(QString::number(byBatch)));
 }
 
 void TestFeatureExtraction::pools5dOutput()

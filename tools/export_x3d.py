@@ -7,7 +7,7 @@ eval mode on a (1, 3, 16, CROP, CROP) clip and saves it as TorchScript, with a J
 (same name, .json) recording the output size and the preprocessing that `xtas extract` reads back:
 
     pip install torch pytorchvideo            # on any machine with Python and internet access
-    python3 tools/export_x3d.py --out x3d_m.pt
+    python3 tools/export_x3d.py --out x3d_m.pt  # copy tools/depthwise2d.py along with it
     # -> x3d_m.pt and x3d_m.json; copy both to the machine running xtas:
     xtas extract --backbone x3d_m.pt --data DATASET
 
@@ -15,9 +15,10 @@ Without internet on that machine, download the weights first
 (https://dl.fbaipublicfiles.com/pytorchvideo/model_zoo/kinetics/X3D_M.pyth) and pass
 --weights X3D_M.pyth. The xtas programs themselves never download anything.
 
-The depthwise 3-D convolutions are exported as 2-D ones over the frames (tools/depthwise2d.py:
-the same features within float32 rounding, about 2.5x faster on the CPU, README, Benchmarks);
---depthwise 3d keeps torch's conv3d.
+The depthwise 3-D convolutions are exported as 2-D ones over the frames (depthwise2d.py, which
+must sit beside this script: the same features within float32 rounding, and on the project's
+machine the X3D-M stand-in ran 2.0-3.5x faster, README, feature extraction); --depthwise 3d keeps
+torch's conv3d.
 """
 import argparse
 import json
