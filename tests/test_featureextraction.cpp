@@ -185,6 +185,9 @@ QString runPython(const QStringList &args)
 {
     QProcess p;
     p.setProcessChannelMode(QProcess::MergedChannels);
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert(QStringLiteral("PYTHONDONTWRITEBYTECODE"), QStringLiteral("1")); // no __pycache__ in the checkout
+    p.setProcessEnvironment(env);
     p.start(QStringLiteral("/usr/bin/python3"), args);
     if (p.waitForFinished(900000) && p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0)
         return {};
