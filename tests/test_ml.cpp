@@ -334,7 +334,8 @@ private Q_SLOTS:
         QFETCH(int, frames);
         QFETCH(bool, transposed);
         const probe::DropoutResidualCheck c = probe::fusedDropoutResidualAgainstComposition(masks, p, batch, channels, frames, transposed, 11);
-        QVERIFY(c.fusedRan);
+        // A LibTorch with MKL draws torch's masks another way, and they take the composition.
+        QCOMPARE(c.fusedRan, masks == QLatin1String("fast") || probe::replaysTorchMasks());
         QVERIFY(c.referenceRan);
         QVERIFY(c.sameOutput);
         QVERIFY(c.sameInputGradient);

@@ -2,6 +2,7 @@
 #include "ml/torchutil.h"
 
 #include <ATen/CPUGeneratorImpl.h>
+#include <ATen/Config.h>
 #include <ATen/Parallel.h>
 
 #include <algorithm>
@@ -188,12 +189,17 @@ torch::Tensor residualDropout(const torch::Tensor &x, const torch::Tensor &f, do
 {
     // Rates outside (0, 1) take the composition: torch's checks and torch's special cases (no
     // draws at p = 0 or 1) apply as they are.
-    const bool fused = p > 0 && p < 1 && f.numel() > 0 && !g_reference.load() && x.device().is_cpu() && f.device().is_cpu()
-                       && x.scalar_type() == torch::kFloat && f.scalar_type() == torch::kFloat && x.sizes() == f.sizes();
+    const bool fused = (fastMasks || replaysTorchMasks()) && p > 0 && p < 1 && f.numel() > 0 && !g_reference.load()
+                       && x.device().is_cpu() && f.device().is_cpu() && x.scalar_type() == torch::kFloat
+                       && f.scalar_type() == torch::kFloat && x.sizes() == f.sizes();
     if (!fused)
         return x + (fastMasks ? fastDropout(f, p) : torch::dropout(f, p, true));
     return ResidualDropout::apply(x, f, p, fastMasks);
 }
+
+// A LibTorch built with MKL draws bernoulli_ through MKL's generator instead, which this does not
+// replay (Debian's is built without).
+bool replaysTorchMasks() { return !AT_MKL_ENABLED(); }
 
 void setReferenceDropout(bool on) { g_reference.store(on); }
 bool referenceDropout() { return g_reference.load(); }

@@ -17,6 +17,10 @@ namespace xtas::ml {
 // backward pass is not itself differentiable (no double backward; training never needs one).
 torch::Tensor residualDropout(const torch::Tensor &x, const torch::Tensor &f, double p, bool fastMasks);
 
+// Whether torch's masks take the fused pass in this build (LibTorch without MKL, as Debian's);
+// otherwise they take the composition.
+bool replaysTorchMasks();
+
 // The composition above for every input instead: the reference path, for tests and bench_engine.
 void setReferenceDropout(bool on);
 bool referenceDropout();

@@ -128,6 +128,11 @@ double relativeDifference(const torch::Tensor &a, const torch::Tensor &reference
 }
 } // namespace
 
+bool replaysTorchMasks()
+{
+    return ml::replaysTorchMasks();
+}
+
 DropoutResidualCheck fusedDropoutResidualAgainstComposition(const QString &masks, double p, int batch, int channels, int frames,
                                                            bool transposed, std::uint64_t seed)
 {

@@ -97,6 +97,8 @@ struct DropoutResidualCheck {
     bool sameOutput = false, sameInputGradient = false, sameBranchGradient = false, sameNextDraw = false;
     double droppedFraction = 0;
 };
+// Whether this build's fused layer end replays torch's masks (ml/dropoutresidual.h).
+bool replaysTorchMasks();
 DropoutResidualCheck fusedDropoutResidualAgainstComposition(const QString &masks, double p, int batch, int channels, int frames,
                                                            bool transposed, std::uint64_t seed);
 
