@@ -202,6 +202,5 @@ torch::Tensor residualDropout(const torch::Tensor &x, const torch::Tensor &f, do
 bool replaysTorchMasks() { return !AT_MKL_ENABLED(); }
 
 void setReferenceDropout(bool on) { g_reference.store(on); }
-bool referenceDropout() { return g_reference.load(); }
 
 } // namespace xtas::ml

@@ -23,6 +23,5 @@ bool replaysTorchMasks();
 
 // The composition above for every input instead: the reference path, for tests and bench_engine.
 void setReferenceDropout(bool on);
-bool referenceDropout();
 
 } // namespace xtas::ml
