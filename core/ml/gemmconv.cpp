@@ -24,6 +24,16 @@ TapRange tapRange(int k, int dilation, bool causal, std::int64_t T)
     return {std::max<std::int64_t>(0, -off), std::min<std::int64_t>(T, T - off), off};
 }
 
+// Every row o of the contiguous (O, T) block at `out` set to bias[o]: the bias broadcast that
+// torch's copy_ from an expanded view writes, as plain stores instead of a strided iterator.
+void fillRows(float *out, const torch::Tensor &bias, std::int64_t T)
+{
+    const torch::Tensor b = bias.contiguous();
+    const float *v = b.data_ptr<float>();
+    for (std::int64_t o = 0; o < b.numel(); ++o)
+        std::fill_n(out + o * T, T, v[o]);
+}
+
 torch::Tensor referenceConv(const torch::Tensor &x, const torch::Tensor &weight, const torch::Tensor &bias, int dilation, bool causal)
 {
     namespace F = torch::nn::functional;
@@ -43,7 +53,8 @@ public:
         // A fresh buffer, never a view of the bias: at B = T = 1 expand().contiguous() would
         // return the bias itself and the taps would add into the parameter.
         torch::Tensor out = torch::empty({B, O, T}, xc.options());
-        out.copy_(bias.view({1, O, 1}));
+        for (std::int64_t b = 0; b < B; ++b)
+            fillRows(out.data_ptr<float>() + b * O * T, bias, T);
         for (std::int64_t b = 0; b < B; ++b) {
             const torch::Tensor xb = xc[b];
             torch::Tensor ob = out[b];
@@ -105,6 +116,42 @@ public:
                 torch::Tensor(), torch::Tensor()};
     }
 };
+// bias + W x at batch 1: torch::addmm(bias.unsqueeze(1), W, x)'s arithmetic
+// and its autograd formulas (AddmmBackward0 and the broadcast's sum), the same calls on the same
+// strides, so the same bits; only the bias broadcast and its bookkeeping are cheaper.
+class PointwiseGemm : public torch::autograd::Function<PointwiseGemm> {
+public:
+    static torch::Tensor forward(torch::autograd::AutogradContext *ctx, const torch::Tensor &x, const torch::Tensor &weight,
+                                 const torch::Tensor &bias)
+    {
+        // x (1, C, T), weight (O, C, 1) and the output (1, O, T) are passed whole, so that no view
+        // of the output reaches autograd: an in-place ReLU on it needs no CopySlices.
+        const torch::Tensor x2 = x.squeeze(0), w2 = weight.squeeze(2);
+        const std::int64_t O = w2.size(0), T = x2.size(1);
+        torch::Tensor out = torch::empty({1, O, T}, x.options());
+        fillRows(out.data_ptr<float>(), bias, T);
+        out[0].addmm_(w2, x2); // what addmm does after copying its broadcast input into the result
+        ctx->save_for_backward({x2, w2});
+        return out;
+    }
+
+    static torch::autograd::variable_list backward(torch::autograd::AutogradContext *ctx, torch::autograd::variable_list grads)
+    {
+        TORCH_CHECK(!torch::GradMode::is_enabled(), "pointwise convolution: no double backward (create_graph)");
+        const torch::autograd::variable_list saved = ctx->get_saved_variables();
+        const torch::Tensor &x = saved[0], &w = saved[1], g = grads[0].squeeze(0);
+        torch::Tensor gx, gw, gb;
+        // torch's mm_mat2_backward and mm_mat1_backward, with their column-major special cases.
+        if (ctx->needs_input_grad(0))
+            gx = ((x.stride(0) == 1 && x.stride(1) == x.size(0)) ? g.t().mm(w).t() : w.t().mm(g)).unsqueeze(0);
+        if (ctx->needs_input_grad(1))
+            gw = ((w.stride(0) == 1 && w.stride(1) == w.size(0)) ? x.mm(g.t()).t() : g.mm(x.t())).unsqueeze(2);
+        // at::sum_to onto the (O, 1) broadcast input: no reduction when T is already 1.
+        if (ctx->needs_input_grad(2))
+            gb = g.size(1) == 1 ? g.reshape({g.size(0)}) : g.sum(std::vector<std::int64_t>{1});
+        return {gx, gw, gb};
+    }
+};
 } // namespace
 
 torch::Tensor pointwiseConv1d(const torch::Tensor &x, const torch::Tensor &weight, const torch::Tensor &bias)
@@ -113,7 +160,9 @@ torch::Tensor pointwiseConv1d(const torch::Tensor &x, const torch::Tensor &weigh
                 "pointwise convolution: input (B, C, T) and weight (O, C, 1) expected");
     if (g_reference.load(std::memory_order_relaxed) || x.size(0) != 1 || !x.device().is_cpu())
         return torch::nn::functional::conv1d(x, weight, torch::nn::functional::Conv1dFuncOptions().bias(bias));
-    return torch::addmm(bias.unsqueeze(1), weight.squeeze(2), x[0]).unsqueeze(0);
+    if (x.scalar_type() != torch::kFloat || weight.scalar_type() != torch::kFloat || bias.scalar_type() != torch::kFloat)
+        return torch::addmm(bias.unsqueeze(1), weight.squeeze(2), x.squeeze(0)).unsqueeze(0);
+    return PointwiseGemm::apply(x, weight, bias);
 }
 
 torch::Tensor dilatedConv1d(const torch::Tensor &x, const torch::Tensor &weight, const torch::Tensor &bias, int dilation, bool causal)

@@ -45,8 +45,10 @@ DualDilatedLayerImpl::DualDilatedLayerImpl(int maps, int layer, int layers, doub
 
 torch::Tensor DualDilatedLayerImpl::forward(const torch::Tensor &x, const torch::Tensor &mask)
 {
+    // In place: the convolutions' outputs are fresh tensors that nothing saved (the same bits and
+    // gradient as torch::relu, without a new buffer per layer).
     torch::Tensor f = pointwiseConv1d(torch::cat({m_down(x), m_up(x)}, 1), m_fusion->weight, m_fusion->bias);
-    f = torch::relu(f);
+    torch::relu_(f);
     return masked(is_training() ? residualDropout(x, f, m_dropout->options.p(), m_fastMasks) : x + f, mask);
 }
 
@@ -60,7 +62,8 @@ DilatedResidualLayerImpl::DilatedResidualLayerImpl(int maps, int dilation, doubl
 
 torch::Tensor DilatedResidualLayerImpl::forward(const torch::Tensor &x, const torch::Tensor &mask)
 {
-    torch::Tensor f = pointwiseConv1d(torch::relu(m_dilated(x)), m_pointwise->weight, m_pointwise->bias);
+    torch::Tensor h = m_dilated(x);
+    const torch::Tensor f = pointwiseConv1d(torch::relu_(h), m_pointwise->weight, m_pointwise->bias);
     return masked(is_training() ? residualDropout(x, f, m_dropout->options.p(), m_fastMasks) : x + f, mask);
 }
 
