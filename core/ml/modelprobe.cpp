@@ -294,6 +294,35 @@ ConvolutionCheck dilatedConvolutionAgainstTorch(int batch, int channels, int out
     return c;
 }
 
+bool pointwiseConvolutionEqualsAddmm(int channels, int outputs, int frames, bool transposed, std::uint64_t seed)
+{
+    torch::manual_seed(seed);
+    const torch::Tensor x0 = transposed ? torch::randn({1, frames, channels}).transpose(1, 2) : torch::randn({1, channels, frames});
+    const torch::Tensor w0 = torch::randn({outputs, channels, 1}) * 0.2, b0 = torch::randn({outputs});
+    const torch::Tensor direction = torch::randn({1, outputs, frames});
+    const auto pass = [&](bool composition, bool weightGradient, bool inputGradient) {
+        // Views of leaves with the input's own strides, so both paths see the same layout.
+        const torch::Tensor x = x0.detach().requires_grad_(inputGradient), w = w0.clone().requires_grad_(weightGradient),
+                            b = b0.clone().requires_grad_(true);
+        const torch::Tensor out = composition ? torch::addmm(b.unsqueeze(1), w.squeeze(2), x[0]).unsqueeze(0) : ml::pointwiseConv1d(x, w, b);
+        (out * direction).sum().backward();
+        return std::vector<torch::Tensor>{out.detach(), inputGradient ? x.grad() : torch::Tensor(), weightGradient ? w.grad() : torch::Tensor(), b.grad()};
+    };
+    const auto same = [](const std::vector<torch::Tensor> &a, const std::vector<torch::Tensor> &b) {
+        for (std::size_t i = 0; i < a.size(); ++i)
+            if (a[i].defined() != b[i].defined() || (a[i].defined() && (a[i].sizes() != b[i].sizes() || !a[i].equal(b[i]))))
+                return false;
+        return true;
+    };
+    const bool wasReference = ml::referenceConvolutions();
+    ml::setReferenceConvolutions(false);
+    bool ok = true;
+    for (const auto &[weight, input] : {std::pair{true, true}, std::pair{false, true}, std::pair{true, false}})
+        ok = ok && same(pass(false, weight, input), pass(true, weight, input));
+    ml::setReferenceConvolutions(wasReference);
+    return ok;
+}
+
 TrainingStepCheck trainingStepAgainstReferenceConvolution(const ModelConfig &config, std::uint64_t seed, int frames, bool padded)
 {
     ModelConfig c = config;

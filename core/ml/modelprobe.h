@@ -76,6 +76,12 @@ struct ConvolutionCheck {
 ConvolutionCheck dilatedConvolutionAgainstTorch(int batch, int channels, int outputs, int frames, int dilation, bool causal,
                                                 std::uint64_t seed);
 
+// ml/gemmconv.h's pointwise convolution at batch 1 against the composition it replaces,
+// torch::addmm(bias.unsqueeze(1), W, x[0]).unsqueeze(0): whether the output and the input,
+// weight and bias gradients are the same bits, also with a frozen weight and without an input
+// gradient. `transposed`: the input a transposed view (column-major frames).
+bool pointwiseConvolutionEqualsAddmm(int channels, int outputs, int frames, bool transposed, std::uint64_t seed);
+
 // One training step of a model built from `config` with `seed` (dropout off) on one random
 // video of `frames` frames (padded: a batch of two, the second a third shorter and zero-padded),
 // through ml/gemmconv.h's convolutions and through torch's conv1d,
