@@ -281,6 +281,30 @@ private Q_SLOTS:
         QVERIFY(c.biasUnchanged);
     }
 
+    // The pointwise convolution's own autograd Function against the addmm composition it replaced:
+    // the same bits forward and backward, on a contiguous and on a transposed (column-major) input,
+    // at one frame (no bias reduction) and at the paper's size.
+    void pointwiseConvolutionEqualsAddmm_data()
+    {
+        QTest::addColumn<int>("channels");
+        QTest::addColumn<int>("outputs");
+        QTest::addColumn<int>("frames");
+        QTest::addColumn<bool>("transposed");
+        QTest::newRow("paper size") << 64 << 64 << 2000 << false;
+        QTest::newRow("192 to 64, transposed") << 192 << 64 << 300 << true;
+        QTest::newRow("64 to 22, odd frames") << 64 << 22 << 777 << false;
+        QTest::newRow("one frame") << 8 << 5 << 1 << false;
+        QTest::newRow("one channel, transposed") << 1 << 4 << 9 << true;
+    }
+    void pointwiseConvolutionEqualsAddmm()
+    {
+        QFETCH(int, channels);
+        QFETCH(int, outputs);
+        QFETCH(int, frames);
+        QFETCH(bool, transposed);
+        QVERIFY(probe::pointwiseConvolutionEqualsAddmm(channels, outputs, frames, transposed, 9));
+    }
+
     void trainingStepEqualsReferenceConvolution_data()
     {
         QTest::addColumn<QString>("arch");
