@@ -109,6 +109,7 @@ add_library(xtas_ml STATIC
   ml/fusedlstm.h ml/fusedlstm.cpp
   ml/gemmconv.h ml/gemmconv.cpp
   ml/dropoutresidual.h ml/dropoutresidual.cpp
+  ml/torchmasks.h ml/torchmasks_body.inc ml/torchmasks.cpp
   ml/segmentationloss.h ml/segmentationloss.cpp
   ml/torchutil.h ml/torchutil.cpp
   ml/modelprobe.h ml/modelprobe.cpp
@@ -128,3 +129,12 @@ target_link_libraries(xtas_ml PUBLIC xtas_core PRIVATE ${TORCH_LIBRARIES} Eigen3
 target_compile_options(xtas_ml PRIVATE ${XTAS_WARNING_FLAGS})
 # torch/torch.h costs ~20 s and 1.5 GB per file: compile it once.
 target_precompile_headers(xtas_ml PRIVATE <torch/torch.h>)
+# torch's dropout masks drawn with AVX-512 where the CPU has it (chosen at run time, the same bytes
+# either way): the one file built for it, without the baseline-built precompiled header.
+set_source_files_properties(ml/torchmasks.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_sources(xtas_ml PRIVATE ml/torchmasks_avx512.cpp)
+  set_source_files_properties(ml/torchmasks_avx512.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON
+                              COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq")
+  target_compile_definitions(xtas_ml PRIVATE XTAS_TORCHMASKS_AVX512)
+endif()

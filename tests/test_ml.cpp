@@ -4,6 +4,7 @@
 #include "ml/modelprobe.h"
 #include "ml/segmenter.h"
 #include "ml/splitinference.h"
+#include "ml/torchmasks.h"
 #include "ml/trainer.h"
 #include "ml/trainingset.h"
 #include "synth/featuregenerator.h"
@@ -19,7 +20,9 @@ using xtas::test::readFile;
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 using namespace xtas;
 
@@ -576,6 +579,49 @@ private Q_SLOTS:
         QVERIFY(!trainModel(train, &val, fiveClasses(), o).ok());
         o.outDir = dir.filePath(QStringLiteral("d"));
         QVERIFY(trainModel(train, &val, fiveClasses(), o)->history[0].trainLoss != a->history[0].trainLoss);
+    }
+
+    // torch's dropout masks drawn by the AVX-512 copy of ml/torchmasks.h: the same bytes and the
+    // same engine state as the portable copy, from states part-way through (odd and even word
+    // offsets, one word before a regeneration), over lengths around the state's 312 elements.
+    void torchMasksAvx512EqualsPortable_data()
+    {
+        QTest::addColumn<int>("next"); // the engine's next word; left = 625 - next (at::mt19937)
+        QTest::addColumn<int>("elements");
+        QTest::newRow("just regenerated, one element") << 1 << 1;
+        QTest::newRow("odd offset, 311") << 2 << 311;
+        QTest::newRow("even offset, 313") << 101 << 313;
+        QTest::newRow("one word before regeneration, 312") << 623 << 312;
+        QTest::newRow("regenerates first, the paper's layer") << 624 << 64 * 2000;
+        QTest::newRow("chunk boundary") << 8 << 2049;
+    }
+    void torchMasksAvx512EqualsPortable()
+    {
+        if (!ml::torchmasks::hasAvx512())
+            QSKIP("this CPU has no AVX-512: only the portable copy runs here");
+        QFETCH(int, next);
+        QFETCH(int, elements);
+        // A state as seeding leaves it (std::mt19937's initialisation), part-way through its words.
+        ml::torchmasks::TwisterState a;
+        a.words[0] = 20261221u;
+        for (int j = 1; j < ml::torchmasks::kStateWords; ++j)
+            a.words[j] = 1812433253u * (a.words[j - 1] ^ (a.words[j - 1] >> 30)) + std::uint32_t(j);
+        a.next = std::uint32_t(next);
+        a.left = ml::torchmasks::kStateWords + 1 - next;
+        ml::torchmasks::TwisterState b = a;
+        for (const double q : {0.5, 0.4}) { // twice: the second from the state the first left
+            const auto below = std::uint64_t(std::ceil(q * double(std::uint64_t(1) << 53)));
+            const auto n = std::size_t(elements);
+            std::vector<std::uint8_t> portable(n), avx(n);
+            ml::torchmasks::keepBytesPortable(a, below, portable.data(), elements);
+            ml::torchmasks::keepBytesAvx512(b, below, avx.data(), elements);
+            QVERIFY(portable == avx);
+            QCOMPARE(b.left, a.left);
+            QCOMPARE(b.next, a.next);
+            QVERIFY(std::equal(a.words, a.words + ml::torchmasks::kStateWords, b.words));
+            const auto kept = std::count(portable.begin(), portable.end(), std::uint8_t(1));
+            QVERIFY(elements < 1000 || std::abs(double(kept) / elements - q) < 0.01);
+        }
     }
 
     // The fast dropout masks drop at the configured rate (to 1/65536), scale what they keep, are

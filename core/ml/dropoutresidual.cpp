@@ -1,4 +1,5 @@
 #include "ml/dropoutresidual.h"
+#include "ml/torchmasks.h"
 #include "ml/torchutil.h"
 
 #include <ATen/CPUGeneratorImpl.h>
@@ -17,72 +18,6 @@ std::atomic<bool> g_reference{false};
 // Elements per task of at::parallel_for: a few pages of each operand.
 constexpr std::int64_t kGrain = 1 << 15;
 
-// at::mt19937 (ATen/core/MT19937RNGEngine.h) drawing whole runs of words at once: the engine's
-// operator() costs several times the recurrence itself, one word at a time with its state in
-// members that the compiler reloads after every byte the caller stores. The same recurrence and
-// the same bookkeeping (left_, next_), so the same words and the same state afterwards.
-class BulkMersenneTwister {
-public:
-    explicit BulkMersenneTwister(const at::mt19937 &engine) : m_pod(engine.data()) {}
-
-    // The next `count` words, as `count` calls of at::mt19937::operator() would return them.
-    void fill(std::uint32_t *out, std::int64_t count)
-    {
-        while (count > 0) {
-            if (m_pod.left_ == 1) { // the call that regenerates the state returns its first word
-                nextState();
-                *out++ = temper(m_pod.state_[0]);
-                m_pod.next_ = 1;
-                --count;
-                continue;
-            }
-            const std::int64_t take = std::min<std::int64_t>(m_pod.left_ - 1, count);
-            const std::uint32_t *s = m_pod.state_.data() + m_pod.next_;
-            for (std::int64_t j = 0; j < take; ++j)
-                out[j] = temper(s[j]);
-            m_pod.left_ -= int(take);
-            m_pod.next_ += std::uint32_t(take);
-            out += take;
-            count -= take;
-        }
-    }
-
-    at::mt19937 engine() const
-    {
-        at::mt19937 e;
-        e.set_data(m_pod);
-        return e;
-    }
-
-private:
-    static constexpr int N = at::MERSENNE_STATE_N, M = at::MERSENNE_STATE_M;
-    static std::uint32_t temper(std::uint32_t y)
-    {
-        y ^= (y >> 11);
-        y ^= (y << 7) & 0x9d2c5680u;
-        y ^= (y << 15) & 0xefc60000u;
-        y ^= (y >> 18);
-        return y;
-    }
-    static std::uint32_t twist(std::uint32_t u, std::uint32_t v)
-    {
-        return (((u & at::UMASK) | (v & at::LMASK)) >> 1) ^ ((v & 1u) ? at::MATRIX_A : 0u);
-    }
-    void nextState()
-    {
-        std::uint32_t *p = m_pod.state_.data();
-        for (int j = 0; j < N - M; ++j)
-            p[j] = p[j + M] ^ twist(p[j], p[j + 1]);
-        for (int j = N - M; j < N - 1; ++j)
-            p[j] = p[j + M - N] ^ twist(p[j], p[j + 1]);
-        p[N - 1] = p[M - 1] ^ twist(p[N - 1], p[0]);
-        m_pod.left_ = N;
-        m_pod.next_ = 0;
-    }
-
-    at::mt19937_data_pod m_pod;
-};
-
 // torch::dropout on the CPU (LibTorch 1.13, without MKL): noise.bernoulli_(1 - p), a serial loop
 // over the elements in order, each kept iff the low 53 bits of the generator's random64() (two
 // engine draws, the first the high word) over 2^53 are below 1 - p; then noise.div_(1 - p) in float.
@@ -91,22 +26,23 @@ private:
 torch::Tensor torchDropoutKeep(std::int64_t n, double p)
 {
     torch::Tensor keep = torch::empty({n}, torch::kUInt8);
-    std::uint8_t *k = keep.data_ptr<std::uint8_t>();
-    // (v & (2^53 - 1)) * 2^-53 < q, both sides exact: the integer below q * 2^53 (exact too).
-    constexpr std::uint64_t mask53 = (std::uint64_t(1) << 53) - 1;
+    static_assert(torchmasks::kStateWords == at::MERSENNE_STATE_N, "torchmasks.h mirrors at::mt19937's state");
+    // An integer is below (1 - p) * 2^53 iff it is below the ceiling (exact in double).
     const auto below = std::uint64_t(std::ceil((1.0 - p) * double(std::uint64_t(1) << 53)));
     auto *generator = at::check_generator<at::CPUGeneratorImpl>(at::detail::getDefaultCPUGenerator());
     std::lock_guard<std::mutex> lock(generator->mutex_);
-    BulkMersenneTwister engine(generator->engine());
-    constexpr std::int64_t chunk = 2048;
-    std::uint32_t words[2 * chunk];
-    for (std::int64_t i0 = 0; i0 < n; i0 += chunk) {
-        const std::int64_t m = std::min(chunk, n - i0);
-        engine.fill(words, 2 * m);
-        for (std::int64_t i = 0; i < m; ++i)
-            k[i0 + i] = std::uint8_t((((std::uint64_t(words[2 * i]) << 32) | words[2 * i + 1]) & mask53) < below);
-    }
-    generator->set_engine(engine.engine());
+    at::mt19937 engine = generator->engine();
+    at::mt19937_data_pod pod = engine.data();
+    torchmasks::TwisterState state;
+    std::copy(pod.state_.begin(), pod.state_.end(), state.words);
+    state.left = pod.left_;
+    state.next = pod.next_;
+    torchmasks::keepBytes(state, below, keep.data_ptr<std::uint8_t>(), n);
+    std::copy(state.words, state.words + torchmasks::kStateWords, pod.state_.begin());
+    pod.left_ = state.left;
+    pod.next_ = state.next;
+    engine.set_data(pod);
+    generator->set_engine(engine);
     return keep;
 }
 
