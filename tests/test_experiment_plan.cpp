@@ -84,7 +84,8 @@ private Q_SLOTS:
             QVERIFY2(s.contains(QLatin1String("#SBATCH --cpus-per-task=1\n")), qPrintable(s));
             QVERIFY2(s.contains(QStringLiteral("#SBATCH --output=%1/logs/%A_%a.out\n").arg(dir)), qPrintable(s));
             QVERIFY2(s.contains(QLatin1String("#SBATCH --partition=gpu\n")), qPrintable(s));
-            const QString exec = QStringLiteral("exec %1 experiment transfer --data %2 --seeds 1,2 --epochs 1 --batch 1 --arch mstcnpp --threads 1 "
+            const QString exec = QStringLiteral("exec %1 experiment transfer --data %2 --seeds 1,2 --epochs 1 --batch 1 --validate-every 10 --arch mstcnpp "
+                                                "--threads 1 "
                                                 "--device cpu --out %3 --run-index \"$SLURM_ARRAY_TASK_ID\"\n")
                                      .arg(QFileInfo(QStringLiteral(XTAS_BIN)).absoluteFilePath(), m_data, dir);
             QVERIFY2(s.contains(exec), qPrintable(s + QLatin1String("\nexpected: ") + exec));

@@ -581,6 +581,38 @@ private Q_SLOTS:
         QVERIFY(trainModel(train, &val, fiveClasses(), o)->history[0].trainLoss != a->history[0].trainLoss);
     }
 
+    // --validate-every N: validation records after every Nth epoch and the last only, and the same
+    // weights and losses as validating every epoch (validation draws nothing and changes nothing).
+    void validateEveryThinsOnlyTheValidationRecords()
+    {
+        QTemporaryDir dir;
+        const TrainingSet train = smallSet(3, 1), val = smallSet(1, 2);
+        TrainOptions o;
+        o.config = tiny();
+        o.recipe.epochs = 5;
+        o.recipe.warmupEpochs = 1;
+        o.recipe.seed = 11;
+        o.outDir = dir.filePath(QStringLiteral("every"));
+        auto every = trainModel(train, &val, fiveClasses(), o);
+        QVERIFY2(every.ok(), qPrintable(every.error()));
+        o.validateEvery = 2;
+        o.outDir = dir.filePath(QStringLiteral("thin"));
+        auto thin = trainModel(train, &val, fiveClasses(), o);
+        QVERIFY2(thin.ok(), qPrintable(thin.error()));
+        QCOMPARE(int(thin->history.size()), 5);
+        for (int e = 0; e < 5; ++e) {
+            const EpochRecord &a = every->history[std::size_t(e)], &b = thin->history[std::size_t(e)];
+            QCOMPARE(b.trainLoss, a.trainLoss);
+            QVERIFY(a.validation.has_value());
+            // Epochs 2 and 4, and 5 as the last.
+            QCOMPARE(b.validation.has_value(), e == 1 || e == 3 || e == 4);
+            if (b.validation)
+                QCOMPARE(*b.validation, *a.validation);
+        }
+        QVERIFY(!every->sha256(QStringLiteral("model.pt")).isEmpty());
+        QCOMPARE(thin->sha256(QStringLiteral("model.pt")), every->sha256(QStringLiteral("model.pt")));
+    }
+
     // torch's dropout masks drawn by the AVX-512 copy of ml/torchmasks.h: the same bytes and the
     // same engine state as the portable copy, from states part-way through (odd and even word
     // offsets, one word before a regeneration), over lengths around the state's 312 elements.

@@ -302,6 +302,8 @@ int runTransfer(const QStringList &args)
     parser.addOption({QStringLiteral("seeds"), QStringLiteral("Comma-separated seeds (42,123,456)."), QStringLiteral("LIST")});
     parser.addOption({QStringLiteral("epochs"), QStringLiteral("Epochs of every run (100)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("batch"), QStringLiteral("Videos per step (1)."), QStringLiteral("N")});
+    parser.addOption({QStringLiteral("validate-every"), QStringLiteral("Validate after every Nth epoch and the last (10; the weights and\n"
+                                                                       "tables do not depend on it)."), QStringLiteral("N")});
     parser.addOption({QStringLiteral("arch"), QStringLiteral("Architecture (mstcnpp)."), QStringLiteral("A")});
     parser.addOption(dropoutMasksOption(QStringLiteral("the TCN layers")));
     parser.addOption({QStringLiteral("threads"), QStringLiteral("Torch threads (all cores)."), QStringLiteral("N")});
@@ -328,7 +330,8 @@ int runTransfer(const QStringList &args)
         return *code;
     int threads = 0;
     if (!intOption(parser, QStringLiteral("epochs"), 1, 100000, &o.epochs) || !intOption(parser, QStringLiteral("batch"), 1, 1024, &o.batchSize) ||
-        !intOption(parser, QStringLiteral("threads"), 1, 1024, &threads))
+        !intOption(parser, QStringLiteral("threads"), 1, 1024, &threads) ||
+        !intOption(parser, QStringLiteral("validate-every"), 1, 100000, &o.validateEvery))
         return 2;
     ClusterMode mode;
     if (auto code = parseClusterMode(parser, cmd, &threads, &mode))
@@ -342,6 +345,7 @@ int runTransfer(const QStringList &args)
     const QStringList arguments = canonicalArguments(QStringLiteral("transfer"),
         {{QStringLiteral("data"), o.dataset}, {QStringLiteral("seeds"), seedList.join(QLatin1Char(','))},
          {QStringLiteral("epochs"), QString::number(o.epochs)}, {QStringLiteral("batch"), QString::number(o.batchSize)},
+         {QStringLiteral("validate-every"), QString::number(o.validateEvery)},
          {QStringLiteral("arch"), arch}, {QStringLiteral("dropout-masks"), masksArgument(o.config.dropoutMasks)},
          {QStringLiteral("threads"), threads > 0 ? QString::number(threads) : QString()},
          {QStringLiteral("device"), computeDevice()}, {QStringLiteral("vlm"), o.vlmEndpoint}, {QStringLiteral("vlm-model"), o.vlmModel}},

@@ -24,7 +24,9 @@ int runTrain(const QStringList &args)
         {QStringLiteral("data"), QStringLiteral("Dataset folder."), QStringLiteral("DS")},
         {QStringLiteral("domain"), QStringLiteral("hand or robot (prefix of the split names)."), QStringLiteral("D")},
         {QStringLiteral("split"), QStringLiteral("Training split (default train)."), QStringLiteral("S")},
-        {QStringLiteral("val"), QStringLiteral("Validation split, evaluated every epoch."), QStringLiteral("S")},
+        {QStringLiteral("val"), QStringLiteral("Validation split, evaluated every epoch (or every --validate-every)."), QStringLiteral("S")},
+        {QStringLiteral("validate-every"), QStringLiteral("Evaluate --val after every Nth epoch and after the last (1). The weights\n"
+                                                         "are the same whatever N: only the validation records thin out."), QStringLiteral("N")},
         {QStringLiteral("init"), QStringLiteral("Fine-tune every parameter from this bundle."), QStringLiteral("BUNDLE")},
         {QStringLiteral("arch"), QStringLiteral("mstcnpp (default), mstcn, tcn, or the baselines asformer and bilstm\n"
                                                 "(bilstm: --layers LSTM layers, --maps hidden units per direction)."), QStringLiteral("A")},
@@ -74,7 +76,8 @@ int runTrain(const QStringList &args)
         !doubleOption(parser, QStringLiteral("lr"), 1e-8, 1, &train.recipe.learningRate) ||
         !intOption(parser, QStringLiteral("batch"), 1, 1024, &train.recipe.batchSize) ||
         !intOption(parser, QStringLiteral("seed"), 0, 2147483647, &seed) ||
-        !intOption(parser, QStringLiteral("threads"), 1, 1024, &threads))
+        !intOption(parser, QStringLiteral("threads"), 1, 1024, &threads) ||
+        !intOption(parser, QStringLiteral("validate-every"), 1, 100000, &train.validateEvery))
         return 2;
     if (layers > 0)
         train.config.layersPG = train.config.layersR = layers;

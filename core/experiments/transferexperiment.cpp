@@ -160,6 +160,8 @@ Expected<void> runTransferRun(const TransferOptions &options, int index, const s
                           .arg(ds->root, m.domain, options.config.arch).arg(options.epochs).arg(seed);
     if (options.batchSize > 1)
         command += QStringLiteral(" --batch %1").arg(options.batchSize);
+    if (options.validateEvery > 1)
+        command += QStringLiteral(" --validate-every %1").arg(options.validateEvery);
     if (options.config.dropoutMasks != ModelConfig().dropoutMasks)
         command += QStringLiteral(" --dropout-masks %1").arg(options.config.dropoutMasks);
     if (m.fromHand)
@@ -173,6 +175,7 @@ Expected<void> runTransferRun(const TransferOptions &options, int index, const s
     t.recipe.warmupEpochs = std::min(t.recipe.warmupEpochs, options.epochs);
     t.recipe.seed = seed;
     t.recipe.batchSize = options.batchSize;
+    t.validateEvery = options.validateEvery;
     t.outDir = bundle;
     t.initBundle = m.fromHand ? handBundle : QString();
     t.data = {{QStringLiteral("dataset"), ds->root}, {QStringLiteral("domain"), m.domain},

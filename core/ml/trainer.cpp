@@ -299,14 +299,14 @@ Expected<ModelBundle> trainModel(const TrainingSet &train, const TrainingSet *va
         record.learningRate = lr;
         record.trainAccuracy = 100.0 * double(correct) / double(std::max<qint64>(1, frames));
         phase.start();
-        if (validation)
+        const bool last = epoch + 1 == options.recipe.epochs;
+        if (validation && (last || (epoch + 1) % std::max(1, options.validateEvery) == 0))
             record.validation = evaluate(net, *validation, vocabulary, weights, lossOptions);
         record.timing = QJsonObject{{QStringLiteral("data"), tData},       {QStringLiteral("forward"), tForward},
                                     {QStringLiteral("backward"), tBackward}, {QStringLiteral("optimizer"), tOptimizer},
                                     {QStringLiteral("metrics"), tMetrics},   {QStringLiteral("validation"), phase.nsecsElapsed() / 1e9}};
         record.seconds = timer.elapsed() / 1000.0;
         bundle.history.push_back(record);
-        const bool last = epoch + 1 == options.recipe.epochs;
         bundle.state = last ? QStringLiteral("complete") : QStringLiteral("training");
         // Weights, then optimizer, then model.json: model.json only ever describes files on disk.
         phase.start();

@@ -23,6 +23,10 @@ struct TrainOptions {
     QString outDir;            // the bundle folder to write
     QString initBundle;        // fine-tune every parameter from this bundle
     bool resume = false;       // continue an interrupted run in outDir
+    // Validation after every Nth epoch and after the last (N >= 1). The weights do not depend on
+    // it (the model is the last epoch's and validation draws nothing); epochs without it have no
+    // validation record.
+    int validateEvery = 1;
     QJsonObject data;          // recorded in model.json
 };
 
