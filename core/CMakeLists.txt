@@ -132,7 +132,8 @@ target_precompile_headers(xtas_ml PRIVATE <torch/torch.h>)
 # torch's dropout masks drawn with AVX-512 where the CPU has it (chosen at run time, the same bytes
 # either way): the one file built for it, without the baseline-built precompiled header.
 set_source_files_properties(ml/torchmasks.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang"
+   AND NOT CMAKE_CXX_COMPILER_FRONTEND_VARIANT STREQUAL "MSVC" AND NOT CMAKE_OSX_ARCHITECTURES MATCHES ";")
   target_sources(xtas_ml PRIVATE ml/torchmasks_avx512.cpp)
   set_source_files_properties(ml/torchmasks_avx512.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON
                               COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq")

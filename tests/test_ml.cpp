@@ -298,6 +298,7 @@ private Q_SLOTS:
         QTest::newRow("64 to 22, odd frames") << 64 << 22 << 777 << false;
         QTest::newRow("one frame") << 8 << 5 << 1 << false;
         QTest::newRow("one channel, transposed") << 1 << 4 << 9 << true;
+        QTest::newRow("one channel, one output (column-major weight)") << 1 << 1 << 9 << false;
     }
     void pointwiseConvolutionEqualsAddmm()
     {
@@ -629,6 +630,11 @@ private Q_SLOTS:
     }
     void torchMasksAvx512EqualsPortable()
     {
+#if defined(__x86_64__) && defined(__GNUC__)
+        // The build must not lose the AVX-512 copy unnoticed on a CPU that has it.
+        QCOMPARE(ml::torchmasks::hasAvx512(), __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw")
+                                                  && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq"));
+#endif
         if (!ml::torchmasks::hasAvx512())
             QSKIP("this CPU has no AVX-512: only the portable copy runs here");
         QFETCH(int, next);

@@ -26,7 +26,9 @@ constexpr std::int64_t kGrain = 1 << 15;
 torch::Tensor torchDropoutKeep(std::int64_t n, double p)
 {
     torch::Tensor keep = torch::empty({n}, torch::kUInt8);
-    static_assert(torchmasks::kStateWords == at::MERSENNE_STATE_N, "torchmasks.h mirrors at::mt19937's state");
+    static_assert(torchmasks::kStateWords == at::MERSENNE_STATE_N && torchmasks::kShift == at::MERSENNE_STATE_M
+                      && torchmasks::kMatrixA == at::MATRIX_A && torchmasks::kUpperMask == at::UMASK && torchmasks::kLowerMask == at::LMASK,
+                  "torchmasks.h mirrors at::mt19937");
     // An integer is below (1 - p) * 2^53 iff it is below the ceiling (exact in double).
     const auto below = std::uint64_t(std::ceil((1.0 - p) * double(std::uint64_t(1) << 53)));
     auto *generator = at::check_generator<at::CPUGeneratorImpl>(at::detail::getDefaultCPUGenerator());

@@ -26,8 +26,10 @@ TapRange tapRange(int k, int dilation, bool causal, std::int64_t T)
 
 // Every row o of the contiguous (O, T) block at `out` set to bias[o]: the bias broadcast that
 // torch's copy_ from an expanded view writes, as plain stores instead of a strided iterator.
-void fillRows(float *out, const torch::Tensor &bias, std::int64_t T)
+void fillRows(float *out, const torch::Tensor &bias, std::int64_t O, std::int64_t T)
 {
+    TORCH_CHECK(bias.dim() == 1 && bias.size(0) == O && bias.device().is_cpu() && bias.scalar_type() == torch::kFloat,
+                "convolution: a float32 CPU bias of ", O, " values expected, got ", bias.sizes(), " ", bias.options());
     const torch::Tensor b = bias.contiguous();
     const float *v = b.data_ptr<float>();
     for (std::int64_t o = 0; o < b.numel(); ++o)
@@ -54,7 +56,7 @@ public:
         // return the bias itself and the taps would add into the parameter.
         torch::Tensor out = torch::empty({B, O, T}, xc.options());
         for (std::int64_t b = 0; b < B; ++b)
-            fillRows(out.data_ptr<float>() + b * O * T, bias, T);
+            fillRows(out.data_ptr<float>() + b * O * T, bias, O, T);
         for (std::int64_t b = 0; b < B; ++b) {
             const torch::Tensor xb = xc[b];
             torch::Tensor ob = out[b];
@@ -129,7 +131,7 @@ public:
         const torch::Tensor x2 = x.squeeze(0), w2 = weight.squeeze(2);
         const std::int64_t O = w2.size(0), T = x2.size(1);
         torch::Tensor out = torch::empty({1, O, T}, x.options());
-        fillRows(out.data_ptr<float>(), bias, T);
+        fillRows(out.data_ptr<float>(), bias, O, T);
         out[0].addmm_(w2, x2); // what addmm does after copying its broadcast input into the result
         ctx->save_for_backward({x2, w2});
         return out;

@@ -11,8 +11,9 @@
 
 namespace xtas::ml {
 
-// x (B, C, T), weight (O, C, 1), bias (O): bias + W x, as one addmm at batch 1 on the CPU (torch's
-// conv1d sends a 1x1 kernel at batch 1 through its generic slow_conv2d path), conv1d otherwise.
+// x (B, C, T), weight (O, C, 1), bias (O): bias + W x, at batch 1 on the CPU one matrix product
+// with addmm's bits forward and backward (torch's conv1d sends a 1x1 kernel at batch 1 through its
+// generic slow_conv2d path), conv1d otherwise.
 torch::Tensor pointwiseConv1d(const torch::Tensor &x, const torch::Tensor &weight, const torch::Tensor &bias);
 
 // x (B, C, T), weight (O, C, 3), bias (O). Non-causal: out[t] = bias + W0 x[t-d] + W1 x[t] +

@@ -46,7 +46,8 @@ DualDilatedLayerImpl::DualDilatedLayerImpl(int maps, int layer, int layers, doub
 torch::Tensor DualDilatedLayerImpl::forward(const torch::Tensor &x, const torch::Tensor &mask)
 {
     // In place: the convolutions' outputs are fresh tensors that nothing saved (the same bits and
-    // gradient as torch::relu, without a new buffer per layer).
+    // gradient as torch::relu, without a new buffer per layer; off the float32 path the output
+    // may be a view, which autograd handles with a copy).
     torch::Tensor f = pointwiseConv1d(torch::cat({m_down(x), m_up(x)}, 1), m_fusion->weight, m_fusion->bias);
     torch::relu_(f);
     return masked(is_training() ? residualDropout(x, f, m_dropout->options.p(), m_fastMasks) : x + f, mask);

@@ -25,7 +25,7 @@ void keepBytesAvx512(TwisterState &state, std::uint64_t below, std::uint8_t *kee
 
 void keepBytes(TwisterState &state, std::uint64_t below, std::uint8_t *keep, std::int64_t n)
 {
-    // 2.1 against 0.7-0.9 ns per element on a 2.6 GHz Xeon (README, Benchmarks).
+    // 2.07 against 0.85 ns per element on a 2.6 GHz Xeon (README, Benchmarks).
     if (hasAvx512())
         keepBytesAvx512(state, below, keep, n);
     else

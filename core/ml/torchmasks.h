@@ -10,8 +10,10 @@
 
 namespace xtas::ml::torchmasks {
 
-// The fields of at::mt19937_data_pod that the recurrence uses (ATen/core/MT19937RNGEngine.h).
-constexpr int kStateWords = 624;
+// at::mt19937's constants (ATen/core/MT19937RNGEngine.h; dropoutresidual.cpp checks them) and the
+// fields of its at::mt19937_data_pod that the recurrence uses.
+constexpr int kStateWords = 624, kShift = 397;
+constexpr std::uint32_t kMatrixA = 0x9908b0dfu, kUpperMask = 0x80000000u, kLowerMask = 0x7fffffffu;
 struct TwisterState {
     std::uint32_t words[kStateWords];
     int left = 1;

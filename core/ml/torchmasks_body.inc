@@ -1,14 +1,15 @@
 // The body of ml/torchmasks.h's keepBytes, compiled twice: torchmasks.cpp (the build's baseline
 // instruction set) and torchmasks_avx512.cpp (AVX-512), each defining XTAS_TORCHMASKS_NAME first.
 // Plain loops that the compiler vectorises for whichever instructions the file is built for.
-
-#include <algorithm>
+// Everything here has internal linkage, and no inline function from a header is called: the
+// linker keeps one copy of such a function, and the AVX-512 one must never serve the baseline.
 
 namespace xtas::ml::torchmasks {
 
 namespace {
-constexpr int N = kStateWords, M = 397;
-constexpr std::uint32_t kUpper = 0x80000000u, kLower = 0x7fffffffu, kMatrixA = 0x9908b0dfu;
+constexpr int N = kStateWords, M = kShift;
+
+constexpr std::int64_t smaller(std::int64_t a, std::int64_t b) { return a < b ? a : b; }
 
 inline std::uint32_t temper(std::uint32_t y)
 {
@@ -21,7 +22,7 @@ inline std::uint32_t temper(std::uint32_t y)
 
 inline std::uint32_t twist(std::uint32_t u, std::uint32_t v)
 {
-    return (((u & kUpper) | (v & kLower)) >> 1) ^ ((v & 1u) ? kMatrixA : 0u);
+    return (((u & kUpperMask) | (v & kLowerMask)) >> 1) ^ ((v & 1u) ? kMatrixA : 0u);
 }
 
 // at::mt19937's next_state(): the whole state regenerated in place.
@@ -49,7 +50,7 @@ void fill(TwisterState &s, std::uint32_t *out, std::int64_t count)
             --count;
             continue;
         }
-        const std::int64_t take = std::min<std::int64_t>(s.left - 1, count);
+        const std::int64_t take = smaller(s.left - 1, count);
         const std::uint32_t *w = s.words + s.next;
         for (std::int64_t j = 0; j < take; ++j)
             out[j] = temper(w[j]);
@@ -68,7 +69,7 @@ void XTAS_TORCHMASKS_NAME(TwisterState &state, std::uint64_t below, std::uint8_t
     constexpr std::int64_t chunk = 2048;
     alignas(64) std::uint32_t words[2 * chunk];
     for (std::int64_t i0 = 0; i0 < n; i0 += chunk) {
-        const std::int64_t m = std::min(chunk, n - i0);
+        const std::int64_t m = smaller(chunk, n - i0);
         fill(state, words, 2 * m);
         for (std::int64_t i = 0; i < m; ++i)
             keep[i0 + i] = std::uint8_t((((std::uint64_t(words[2 * i]) << 32) | words[2 * i + 1]) & mask53) < below);
