@@ -26,7 +26,8 @@ struct TransferOptions {
     int epochs = 100;
     int batchSize = 1;
     // Validation (robot_val, hand_val) after every Nth epoch and the last: a progress signal only,
-    // the weights and the tables are the same whatever N; every 10 saves the study 12-15% of its time.
+    // the weights and the tables are the same whatever N; every 10 instead of every epoch saves
+    // about 12% of the study's run time (README, Benchmarks).
     int validateEvery = 10;
     // Its arch and dropoutMasks (also used when fine-tuning) are part of every run's options: a
     // run recorded with other masks is trained again, and collect refuses it.

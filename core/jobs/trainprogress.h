@@ -4,7 +4,7 @@
 // object per line on stderr after every epoch (JSON lines):
 //   {"event":"epoch","epoch":3,"epochs":100,"loss":4.2479,"train_acc":46.72,"lr":0.000452,
 //    "val":{"loss":3.1,"acc":51.5,"edit":40.2,"f1_50":30.1},"seconds":11.0,"eta":1301}
-// ("val" only with --val; accuracies and scores in %, seconds of that epoch, eta in seconds).
+// ("val" only with --val, and only on the epochs it validates; accuracies and scores in %, seconds of that epoch, eta in seconds).
 // Without --progress json the same values are written as a line for people, "epoch 3/100 loss ...".
 // Other lines (the start line, warnings) are no progress and are passed over by the reader.
 
