@@ -103,6 +103,18 @@ bool havePythonTorch()
 
 Vocabulary fiveClasses() { return Vocabulary({QStringLiteral("a"), QStringLiteral("b"), QStringLiteral("c"), QStringLiteral("d"), QStringLiteral("e")}); }
 
+// The tiny model trained for `epochs` epochs (one of warm-up) from `seed`, into `dir`/`name`.
+TrainOptions tinyRun(int epochs, std::uint64_t seed, const QTemporaryDir &dir, const QString &name)
+{
+    TrainOptions o;
+    o.config = tiny();
+    o.recipe.epochs = epochs;
+    o.recipe.warmupEpochs = 1;
+    o.recipe.seed = seed;
+    o.outDir = dir.filePath(name);
+    return o;
+}
+
 } // namespace
 
 class TestMl : public QObject {
@@ -534,12 +546,7 @@ private Q_SLOTS:
     {
         QTemporaryDir dir;
         const TrainingSet train = smallSet(3, 1), val = smallSet(1, 2);
-        TrainOptions o;
-        o.config = tiny();
-        o.recipe.epochs = 4;
-        o.recipe.warmupEpochs = 1;
-        o.recipe.seed = 7;
-        o.outDir = dir.filePath(QStringLiteral("a"));
+        TrainOptions o = tinyRun(4, 7, dir, QStringLiteral("a"));
         auto a = trainModel(train, &val, fiveClasses(), o);
         QVERIFY2(a.ok(), qPrintable(a.error()));
         o.outDir = dir.filePath(QStringLiteral("b"));
@@ -588,12 +595,7 @@ private Q_SLOTS:
     {
         QTemporaryDir dir;
         const TrainingSet train = smallSet(3, 1), val = smallSet(1, 2);
-        TrainOptions o;
-        o.config = tiny();
-        o.recipe.epochs = 5;
-        o.recipe.warmupEpochs = 1;
-        o.recipe.seed = 11;
-        o.outDir = dir.filePath(QStringLiteral("every"));
+        TrainOptions o = tinyRun(5, 11, dir, QStringLiteral("every"));
         auto every = trainModel(train, &val, fiveClasses(), o);
         QVERIFY2(every.ok(), qPrintable(every.error()));
         o.validateEvery = 2;
