@@ -217,7 +217,7 @@ private Q_SLOTS:
     void everyInterpolates();
     void clipEndFeaturesUseOnlyThePast();
     void pools5dOutput();
-    void depthwiseExportMatchesConv3d();
+    void exportLayoutsAgree();
     void readsBackboneJson();
     void badInputs();
     void cancel();
@@ -580,36 +580,42 @@ void TestFeatureExtraction::clipEndFeaturesUseOnlyThePast()
     QCOMPARE(info.value(QStringLiteral("every")).toInt(), 1);
 }
 
-// tools/depthwise2d.py, how tools/export_x3d.py writes X3D's depthwise convolutions (as 2-D ones
-// over the frames): its own check of every eligible kind against conv3d, then the X3D-M stand-in
-// exported both ways and run by the extractor on the same video, at batch 1 and 3: the same
-// features within float32 rounding.
-void TestFeatureExtraction::depthwiseExportMatchesConv3d()
+// tools/export_x3d.py's three layouts of X3D (tools/backbone_export.py): the converter's and the
+// depthwise swap's own checks against the eager network, then the X3D-M stand-in exported all
+// three ways and run by the extractor on the same video, at batch 1 and 3: the same features
+// within float32 rounding.
+void TestFeatureExtraction::exportLayoutsAgree()
 {
     REQUIRE_ENCODER();
     if (!havePythonTorch())
-        QSKIP("/usr/bin/python3 has no torch (apt install python3-torch): the depthwise export is not checked");
+        QSKIP("/usr/bin/python3 has no torch (apt install python3-torch): the backbone export is not checked");
     QString failure = runPython({QStringLiteral(XTAS_SOURCE_DIR "/tests/check_depthwise2d.py")});
     QVERIFY2(failure.isEmpty(), qPrintable(failure));
+    failure = runPython({QStringLiteral(XTAS_SOURCE_DIR "/tests/check_framesinbatch.py")});
+    QVERIFY2(failure.isEmpty(), qPrintable(failure));
     const QString standIn = QStringLiteral(XTAS_SOURCE_DIR "/bench/x3d_standin.py");
-    const QString planar = path(QStringLiteral("x3d_2d.pt")), volumetric = path(QStringLiteral("x3d_3d.pt"));
-    failure = runPython({standIn, planar, QStringLiteral("--crop"), QStringLiteral("32")});
-    QVERIFY2(failure.isEmpty(), qPrintable(failure));
-    failure = runPython({standIn, volumetric, QStringLiteral("--crop"), QStringLiteral("32"), QStringLiteral("--depthwise"), QStringLiteral("3d")});
-    QVERIFY2(failure.isEmpty(), qPrintable(failure));
-    auto reference = FeatureExtractor::open(volumetric, small(1, 1));
-    auto one = FeatureExtractor::open(planar, small(1, 1));
-    auto three = FeatureExtractor::open(planar, small(1, 3));
-    QVERIFY2(reference.ok() && one.ok() && three.ok(), qPrintable(reference.error() + one.error() + three.error()));
-    const auto r = reference->extract(m_video), a = one->extract(m_video), b = three->extract(m_video);
-    QVERIFY2(r.ok() && a.ok() && b.ok(), qPrintable(r.error() + a.error() + b.error()));
-    QCOMPARE(a->rows(), 192);
-    QCOMPARE(a->cols(), 30);
-    QCOMPARE(r->cols(), 30);
-    QCOMPARE(b->cols(), 30);
-    const double byExport = relativeDifference(*a, *r), byBatch = relativeDifference(*b, *a);
-    qInfo("2-D against 3-D export %.1e, batch 3 against 1 %.1e (relative)", byExport, byBatch);
-    QVERIFY2(byExport < 1e-5, qPrintable(QString::number(byExport)));
+    QHash<QString, QString> files;
+    for (const QString &layout : {QStringLiteral("frames"), QStringLiteral("depthwise2d"), QStringLiteral("conv3d")}) {
+        files[layout] = path(QStringLiteral("x3d_%1.pt").arg(layout));
+        failure = runPython({standIn, files[layout], QStringLiteral("--crop"), QStringLiteral("32"), QStringLiteral("--layout"), layout});
+        QVERIFY2(failure.isEmpty(), qPrintable(failure));
+    }
+    auto reference = FeatureExtractor::open(files[QStringLiteral("conv3d")], small(1, 1));
+    auto planar = FeatureExtractor::open(files[QStringLiteral("depthwise2d")], small(1, 1));
+    auto frames = FeatureExtractor::open(files[QStringLiteral("frames")], small(1, 1));
+    auto frames3 = FeatureExtractor::open(files[QStringLiteral("frames")], small(1, 3));
+    QVERIFY2(reference.ok() && planar.ok() && frames.ok() && frames3.ok(),
+             qPrintable(reference.error() + planar.error() + frames.error() + frames3.error()));
+    const auto r = reference->extract(m_video), p = planar->extract(m_video), f = frames->extract(m_video), f3 = frames3->extract(m_video);
+    QVERIFY2(r.ok() && p.ok() && f.ok() && f3.ok(), qPrintable(r.error() + p.error() + f.error() + f3.error()));
+    for (const auto *m : {&*r, &*p, &*f, &*f3}) {
+        QCOMPARE(m->rows(), 192);
+        QCOMPARE(m->cols(), 30);
+    }
+    const double byPlanar = relativeDifference(*p, *r), byFrames = relativeDifference(*f, *r), byBatch = relativeDifference(*f3, *f);
+    qInfo("against the conv3d export: depthwise2d %.1e, frames %.1e; frames at batch 3 against 1 %.1e (relative)", byPlanar, byFrames, byBatch);
+    QVERIFY2(byPlanar < 1e-5, qPrintable(QString::number(byPlanar)));
+    QVERIFY2(byFrames < 1e-5, qPrintable(QString::number(byFrames)));
     QVERIFY2(byBatch < 1e-5, qPrintable(QString::number(byBatch)));
 }
 

@@ -2,12 +2,13 @@
 """Export the frozen X3D-M feature backbone for `xtas extract` (run once; not run by CI).
 
 Loads pytorchvideo's x3d_m pretrained on Kinetics-400, keeps blocks[0..4] (stem + the four
-stages, "s5", 192 channels), appends a global average pool over (T, H, W), traces the wrapper in
-eval mode on a (1, 3, 16, CROP, CROP) clip and saves it as TorchScript, with a JSON beside it
-(same name, .json) recording the output size and the preprocessing that `xtas extract` reads back:
+stages, "s5", 192 channels), appends a global average pool over (T, H, W), writes it in eval mode
+as frozen TorchScript, checked against the eager network on a (2, 3, 16, CROP, CROP) probe, with a
+JSON beside it (same name, .json) recording the output size and the preprocessing that `xtas
+extract` reads back:
 
     pip install torch pytorchvideo            # on any machine with Python and internet access
-    python3 tools/export_x3d.py --out x3d_m.pt  # copy tools/depthwise2d.py along with it
+    python3 tools/export_x3d.py --out x3d_m.pt  # copy the whole tools/ folder: it imports its neighbours
     # -> x3d_m.pt and x3d_m.json; copy both to the machine running xtas:
     xtas extract --backbone x3d_m.pt --data DATASET
 
@@ -15,10 +16,11 @@ Without internet on that machine, download the weights first
 (https://dl.fbaipublicfiles.com/pytorchvideo/model_zoo/kinetics/X3D_M.pyth) and pass
 --weights X3D_M.pyth. The xtas programs themselves never download anything.
 
-The depthwise 3-D convolutions are exported as 2-D ones over the frames (depthwise2d.py, which
-must sit beside this script: the same features within float32 rounding, and on the project's
-machine the X3D-M stand-in ran 2.0-3.5x faster, README, feature extraction); --depthwise 3d keeps
-torch's conv3d.
+--layout (backbone_export.py): frames, the default, rewrites the whole network with the frames in
+the batch in channels-last memory (framesinbatch.py; on the project's machine the X3D-M stand-in
+ran 1.8x faster than depthwise2d, README, feature extraction); depthwise2d keeps pytorchvideo's
+modules and swaps only the depthwise convolutions for 2-D ones (depthwise2d.py); conv3d keeps
+torch's conv3d. All three give the same features within float32 rounding.
 """
 import argparse
 import json
@@ -28,7 +30,7 @@ import sys
 import torch
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from depthwise2d import replace_depthwise  # noqa: E402
+from backbone_export import LAYOUTS, script_backbone  # noqa: E402
 
 MEAN = [0.45, 0.45, 0.45]
 STD = [0.225, 0.225, 0.225]
@@ -73,8 +75,9 @@ def main():
     ap.add_argument("--crop", type=int, default=224, help="spatial size traced and recorded (224, or 256 as docs/method.md allows)")
     ap.add_argument("--short-side", type=int, default=256, help="short side before the centre crop, recorded in the JSON (256)")
     ap.add_argument("--weights", help="a local X3D_M.pyth instead of downloading it")
-    ap.add_argument("--depthwise", choices=("2d", "3d"), default="2d",
-                    help="depthwise convolutions as 2-D ones over the frames (2d, faster on the CPU) or torch's conv3d (3d)")
+    ap.add_argument("--layout", choices=LAYOUTS, default="frames",
+                    help="frames (the whole network with the frames in the batch, fastest on the CPU), "
+                         "depthwise2d (only the depthwise convolutions as 2-D ones) or conv3d (torch's conv3d)")
     args = ap.parse_args()
     if args.short_side < args.crop:
         sys.exit(f"export_x3d.py: --short-side {args.short_side} is smaller than --crop {args.crop}")
@@ -86,20 +89,20 @@ def main():
     example = torch.zeros(1, 3, 16, args.crop, args.crop)
     probe = torch.randn(2, 3, 16, args.crop, args.crop)
     with torch.no_grad():
-        # The eager network as pytorchvideo builds it: what the traced module must equal, also
-        # for another batch size, whichever depthwise convolutions it traces.
+        # The eager network as pytorchvideo builds it: what the exported module must equal, also
+        # for another batch size than the one a traced layout was traced with.
         eager = features(probe)
-        if args.depthwise == "2d":
-            swapped = replace_depthwise(features)
-            print(f"{swapped} depthwise convolutions exported as 2-D ones")
-        traced = torch.jit.trace(features, example)
-        script = traced(probe)
+        try:
+            exported = script_backbone(features, args.layout, example)
+        except ValueError as e:
+            sys.exit(f"export_x3d.py: --layout {args.layout}: {e}")
+        script = exported(probe)
     if tuple(script.shape) != (2, 192):
-        sys.exit(f"export_x3d.py: the traced backbone returns {tuple(script.shape)}, expected (2, 192)")
+        sys.exit(f"export_x3d.py: the exported backbone returns {tuple(script.shape)}, expected (2, 192)")
     diff = (eager - script).abs().max().item()
     if diff > 1e-4:
-        sys.exit(f"export_x3d.py: traced and eager outputs differ by {diff}")
-    print(f"traced features differ from the eager network's by {diff:.1e} (largest magnitude {eager.abs().max().item():.3g})")
+        sys.exit(f"export_x3d.py: exported and eager outputs differ by {diff}")
+    print(f"{args.layout} export: features differ from the eager network's by {diff:.1e} (largest magnitude {eager.abs().max().item():.3g})")
 
     import pytorchvideo
     meta = {
@@ -108,7 +111,7 @@ def main():
         "model": "x3d_m",
         "weights": args.weights or "pytorchvideo hub x3d_m(pretrained=True), Kinetics-400",
         "layers": "blocks[0..4] (s5) + mean over (T, H, W)",
-        "depthwise": args.depthwise,
+        "layout": args.layout,
         "input": [1, 3, 16, args.crop, args.crop],
         "clip_length": 16,
         "output_dim": 192,
@@ -118,7 +121,7 @@ def main():
         "zoo_sampling_stride": 5,
         "exported_with": {"torch": torch.__version__, "pytorchvideo": getattr(pytorchvideo, "__version__", "unknown")},
     }
-    write_atomically(args.out, traced.save)
+    write_atomically(args.out, exported.save)
     json_path = os.path.splitext(args.out)[0] + ".json"
 
     def write_json(path):

@@ -1,0 +1,268 @@
+"""X3D with the frames in the batch: the whole backbone as 2-D operations on channels-last memory.
+
+Why: LibTorch 1.13's oneDNN has no fast 3-D depthwise convolution (README, Benchmarks), and
+swapping only the depthwise convolutions for 2-D ones (tools/depthwise2d.py) leaves a layout copy
+in and out of each of them, a BatchNorm after every convolution and Swish as two passes. Here every
+tensor between two layers is (B*T, C, H, W) in channels-last memory, so nothing is copied between
+layers:
+- a 1x1x1 convolution is a 1x1 conv2d, with its BatchNorm folded into weight and bias;
+- a depthwise kt x kh x kw convolution is kt depthwise conv2d calls, one per temporal tap, the
+  outer taps added into the frames they reach (zero padding at the clip's ends), BatchNorm folded;
+- X3D's stem: its (1, 3, 3) convolution is a 3x3 conv2d per frame, its depthwise (5, 1, 1) one a
+  (5, 1) depthwise conv2d over the (B, C, T, H*W) view, BatchNorm folded;
+- squeeze-and-excitation averages over (T, H, W) of each clip; Swish is one silu pass.
+Float32 throughout: the arithmetic is the network's, only the summation order differs (and the
+folded BatchNorm rounds once instead of twice).
+
+convert_x3d(blocks) takes blocks[0..4] of an X3D network as pytorchvideo builds it (create_x3d:
+ResNetBasicStem of Conv2plus1d + BatchNorm3d + ReLU; ResStage of ResBlock / BottleneckBlock with
+fvcore's SqueezeExcitation and Swish) and returns a scriptable module (B, 3, T, H, W) -> (B, C),
+the mean over (T, H, W) of the last block. Anything else raises ValueError naming the module.
+"""
+from typing import List
+
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+
+# conv2d returns channels-last output when its input or its weight is channels-last.
+CHANNELS_LAST = torch.channels_last
+
+
+def _need(ok, where, what):
+    if not ok:
+        raise ValueError(f"{where}: {what}: not an X3D layer this conversion knows (use --layout depthwise2d)")
+
+
+def _conv3d(conv, where):
+    _need(isinstance(conv, nn.Conv3d), where, f"expected a Conv3d, found {type(conv).__name__}")
+    _need(conv.padding_mode == "zeros" and isinstance(conv.padding, tuple), where, "padding must be explicit zeros")
+    return conv
+
+
+def _fold(conv, norm, where):
+    """The convolution's weight and bias with an eval-mode BatchNorm3d after it folded in."""
+    w = conv.weight.detach().clone()
+    b = torch.zeros(w.shape[0]) if conv.bias is None else conv.bias.detach().clone()
+    if norm is None:
+        return w, b
+    _need(isinstance(norm, nn.BatchNorm3d) and norm.track_running_stats and norm.running_mean is not None,
+          where, "the BatchNorm after it: expected a BatchNorm3d with running statistics")
+    scale = torch.rsqrt(norm.running_var.detach() + norm.eps)
+    if norm.affine:
+        scale = scale * norm.weight.detach()
+    shift = -norm.running_mean.detach() * scale
+    if norm.affine:
+        shift = shift + norm.bias.detach()
+    return w * scale.view(-1, 1, 1, 1, 1), b * scale + shift
+
+
+def _is_relu(m):
+    return isinstance(m, nn.ReLU)
+
+
+class PointwiseConv(nn.Module):
+    """A 1x1x1 Conv3d (spatial stride allowed) + BatchNorm as a 1x1 conv2d over the frames."""
+
+    def __init__(self, conv, norm, where):
+        super().__init__()
+        _conv3d(conv, where)
+        _need(conv.kernel_size == (1, 1, 1) and conv.groups == 1 and conv.stride[0] == 1 and conv.padding == (0, 0, 0),
+              where, "expected a 1x1x1 convolution with temporal stride 1")
+        w, b = _fold(conv, norm, where)
+        self.register_buffer("weight", w.view(w.shape[0], w.shape[1], 1, 1).contiguous(memory_format=CHANNELS_LAST))
+        self.register_buffer("bias", b)
+        self.stride = (conv.stride[1], conv.stride[2])
+
+    def forward(self, x):
+        return F.conv2d(x, self.weight, self.bias, self.stride)
+
+
+class DepthwiseConv(nn.Module):
+    """A depthwise kt x kh x kw Conv3d (temporal stride 1, padding kt // 2) + BatchNorm, over
+    (B*T, C, H, W) channels-last frames: one depthwise conv2d per temporal tap."""
+
+    def __init__(self, conv, norm, where):
+        super().__init__()
+        _conv3d(conv, where)
+        kt = conv.kernel_size[0]
+        _need(conv.groups == conv.in_channels == conv.out_channels and kt % 2 == 1 and conv.stride[0] == 1
+              and conv.dilation[0] == 1 and conv.padding[0] == kt // 2, where,
+              "expected a depthwise convolution with an odd temporal kernel, temporal stride 1 and padding kt // 2")
+        w, b = _fold(conv, norm, where)  # (C, 1, kt, kh, kw)
+        self.register_buffer("taps", w.permute(2, 0, 1, 3, 4).contiguous())  # (kt, C, 1, kh, kw)
+        self.register_buffer("bias", b)
+        self.channels = conv.in_channels
+        self.kt = kt
+        self.stride = (conv.stride[1], conv.stride[2])
+        self.padding = (conv.padding[1], conv.padding[2])
+        self.dilation = (conv.dilation[1], conv.dilation[2])
+
+    def forward(self, x, t: int):
+        c = self.channels
+        pad = self.kt // 2
+        out = F.conv2d(x, self.taps[pad], self.bias, self.stride, self.padding, self.dilation, c)
+        h, w = x.shape[2], x.shape[3]
+        ho, wo = out.shape[2], out.shape[3]
+        frames = x.permute(0, 2, 3, 1).reshape(-1, t, h, w, c)
+        into = out.permute(0, 2, 3, 1).view(-1, t, ho, wo, c)  # a view: the taps add into out
+        for k in range(self.kt):
+            d = k - pad  # output frame s reads input frame s + d
+            if d != 0 and abs(d) < t:
+                lo = max(0, -d)
+                hi = min(t, t - d)
+                src = frames[:, lo + d:hi + d].reshape(-1, h, w, c).permute(0, 3, 1, 2)
+                y = F.conv2d(src, self.taps[k], None, self.stride, self.padding, self.dilation, c)
+                into[:, lo:hi].add_(y.permute(0, 2, 3, 1).reshape(-1, hi - lo, ho, wo, c))
+        return out
+
+
+class SqueezeExcite(nn.Module):
+    """fvcore's SqueezeExcitation (3-D): channel weights from each clip's mean over (T, H, W)."""
+
+    def __init__(self, se, where):
+        super().__init__()
+        block = getattr(se, "block", None)
+        _need(isinstance(block, nn.Sequential) and len(block) == 4 and _is_relu(block[1])
+              and isinstance(block[3], nn.Sigmoid), where, "expected SqueezeExcitation(conv, ReLU, conv, Sigmoid)")
+        fc1, fc2 = _conv3d(block[0], where + ".block.0"), _conv3d(block[2], where + ".block.2")
+        _need(fc1.kernel_size == (1, 1, 1) and fc2.kernel_size == (1, 1, 1) and fc1.bias is not None
+              and fc2.bias is not None, where, "expected 1x1x1 convolutions with bias")
+        self.register_buffer("w1", fc1.weight.detach().flatten(1).clone())
+        self.register_buffer("b1", fc1.bias.detach().clone())
+        self.register_buffer("w2", fc2.weight.detach().flatten(1).clone())
+        self.register_buffer("b2", fc2.bias.detach().clone())
+
+    def forward(self, x, t: int):
+        c, h, w = x.shape[1], x.shape[2], x.shape[3]
+        clips = x.permute(0, 2, 3, 1).reshape(-1, t * h * w, c)
+        s = torch.sigmoid(F.linear(torch.relu(F.linear(clips.mean(1), self.w1, self.b1)), self.w2, self.b2))
+        return (clips * s.unsqueeze(1)).view(-1, h, w, c).permute(0, 3, 1, 2)
+
+
+class NoExcite(nn.Module):
+    def forward(self, x, t: int):
+        return x
+
+
+class Identity(nn.Module):
+    def forward(self, x):
+        return x
+
+
+class Bottleneck(nn.Module):
+    """pytorchvideo's ResBlock around an X3D BottleneckBlock: conv_a, BN, ReLU, depthwise conv_b,
+    BN, SE (or none), Swish, conv_c, BN; plus the shortcut; ReLU."""
+
+    def __init__(self, block, where):
+        super().__init__()
+        _need(all(hasattr(block, a) for a in ("branch1_conv", "branch1_norm", "branch2", "activation")), where,
+              "expected pytorchvideo's ResBlock")
+        fusion = getattr(block, "branch_fusion", None)
+        if fusion is not None:
+            two, three = torch.full((1,), 2.0), torch.full((1,), 3.0)
+            _need(float(fusion(two, three)) == 5.0, where, "branch_fusion is not an addition")
+        _need(_is_relu(block.activation), where, "expected a ReLU after the addition")
+        if block.branch1_conv is None:
+            _need(block.branch1_norm is None, where, "a shortcut norm without a shortcut convolution")
+            self.shortcut = Identity()
+        else:
+            self.shortcut = PointwiseConv(block.branch1_conv, block.branch1_norm, where + ".branch1_conv")
+        b = block.branch2
+        b2 = where + ".branch2"
+        _need(all(hasattr(b, a) for a in ("conv_a", "norm_a", "act_a", "conv_b", "norm_b", "act_b", "conv_c", "norm_c")),
+              b2, "expected pytorchvideo's BottleneckBlock")
+        _need(_is_relu(b.act_a), b2 + ".act_a", "expected ReLU")
+        _need(type(b.act_b).__name__ == "Swish", b2 + ".act_b", "expected Swish")
+        self.conv_a = PointwiseConv(b.conv_a, b.norm_a, b2 + ".conv_a")
+        norm_b, se = b.norm_b, None
+        if isinstance(norm_b, nn.Sequential):  # X3D: Sequential(BatchNorm3d, SqueezeExcitation or Identity)
+            _need(len(norm_b) == 2, b2 + ".norm_b", "expected (BatchNorm3d, SE or Identity)")
+            norm_b, se = norm_b[0], norm_b[1]
+        self.conv_b = DepthwiseConv(b.conv_b, norm_b, b2 + ".conv_b")
+        self.se = NoExcite() if se is None or isinstance(se, nn.Identity) else SqueezeExcite(se, b2 + ".norm_b.1")
+        self.conv_c = PointwiseConv(b.conv_c, b.norm_c, b2 + ".conv_c")
+
+    def forward(self, x, t: int):
+        shortcut = self.shortcut(x)
+        y = torch.relu_(self.conv_a(x))
+        y = F.silu(self.se(self.conv_b(y, t), t), inplace=True)
+        y = self.conv_c(y)
+        return torch.relu_(y.add_(shortcut))
+
+
+class Stem(nn.Module):
+    """X3D's ResNetBasicStem: Conv2plus1d (its conv_t is the spatial (1, kh, kw) convolution, its
+    conv_xy the depthwise temporal (kt, 1, 1) one, as pytorchvideo names them), BatchNorm, ReLU."""
+
+    def __init__(self, stem, where):
+        super().__init__()
+        conv = getattr(stem, "conv", None)
+        _need(conv is not None and hasattr(conv, "conv_t") and hasattr(conv, "conv_xy"), where,
+              "expected ResNetBasicStem(Conv2plus1d)")
+        _need(getattr(conv, "norm", None) is None and getattr(conv, "activation", None) is None,
+              where + ".conv", "expected no norm or activation between the two convolutions")
+        _need(getattr(stem, "pool", None) is None and _is_relu(stem.activation), where, "expected ReLU and no pooling")
+        spatial = _conv3d(conv.conv_t, where + ".conv.conv_t")
+        _need(spatial.kernel_size[0] == 1 and spatial.stride[0] == 1 and spatial.padding[0] == 0 and spatial.groups == 1,
+              where + ".conv.conv_t", "expected a (1, kh, kw) convolution")
+        temporal = _conv3d(conv.conv_xy, where + ".conv.conv_xy")
+        kt = temporal.kernel_size[0]
+        _need(temporal.groups == temporal.in_channels == temporal.out_channels == spatial.out_channels
+              and temporal.kernel_size[1:] == (1, 1) and kt % 2 == 1 and temporal.stride == (1, 1, 1)
+              and temporal.dilation == (1, 1, 1) and temporal.padding == (kt // 2, 0, 0),
+              where + ".conv.conv_xy", "expected a depthwise (kt, 1, 1) convolution, stride 1, padding kt // 2")
+        ws, bs = _fold(spatial, None, where)
+        self.register_buffer("spatial_weight", ws[:, :, 0].contiguous(memory_format=CHANNELS_LAST))
+        self.register_buffer("spatial_bias", bs)
+        wt, bt = _fold(temporal, stem.norm, where + ".norm")
+        self.register_buffer("temporal_weight", wt.view(wt.shape[0], 1, kt, 1).contiguous())
+        self.register_buffer("temporal_bias", bt)
+        self.channels = spatial.out_channels
+        self.pad_t = kt // 2
+        self.stride = (spatial.stride[1], spatial.stride[2])
+        self.padding = (spatial.padding[1], spatial.padding[2])
+        self.dilation = (spatial.dilation[1], spatial.dilation[2])
+
+    def forward(self, x):  # (B, 3, T, H, W) -> (B*T, C, H', W') channels-last
+        cin, t, h, w = x.shape[1], x.shape[2], x.shape[3], x.shape[4]
+        # An explicit copy: reshape alone would keep the (T, C, H, W) planes as a view.
+        frames = x.permute(0, 2, 3, 4, 1).contiguous().view(-1, h, w, cin).permute(0, 3, 1, 2)
+        y = F.conv2d(frames, self.spatial_weight, self.spatial_bias, self.stride, self.padding, self.dilation)
+        c, ho, wo = self.channels, y.shape[2], y.shape[3]
+        series = y.permute(0, 2, 3, 1).reshape(-1, t, ho * wo, c).permute(0, 3, 1, 2)  # (B, C, T, H'W')
+        z = F.conv2d(series, self.temporal_weight, self.temporal_bias, 1, (self.pad_t, 0), 1, c)
+        out = z.permute(0, 2, 3, 1).reshape(-1, ho, wo, c).permute(0, 3, 1, 2)
+        return torch.relu_(out.contiguous(memory_format=torch.channels_last))  # a no-op when conv2d kept it
+
+
+class X3DFramesInBatch(nn.Module):
+    def __init__(self, stem, blocks: List[Bottleneck]):
+        super().__init__()
+        self.stem = stem
+        self.blocks = nn.ModuleList(blocks)
+
+    def forward(self, x):
+        if x.dim() != 5 or x.shape[1] != 3:
+            raise ValueError("expected clips (B, 3, T, H, W)")
+        t = x.shape[2]
+        y = self.stem(x)
+        for block in self.blocks:
+            y = block(y, t)
+        c, h, w = y.shape[1], y.shape[2], y.shape[3]
+        return y.permute(0, 2, 3, 1).reshape(-1, t * h * w, c).mean(1)
+
+
+def convert_x3d(blocks):
+    """blocks[0..4] of pytorchvideo's X3D (stem + four ResStages), in eval mode -> X3DFramesInBatch."""
+    blocks = list(blocks)
+    if len(blocks) < 2:
+        raise ValueError(f"expected the stem and at least one stage, found {len(blocks)} blocks")
+    stem = Stem(blocks[0], "blocks.0")
+    converted = []
+    for i, stage in enumerate(blocks[1:], start=1):
+        res = getattr(stage, "res_blocks", None)
+        _need(res is not None, f"blocks.{i}", "expected pytorchvideo's ResStage")
+        converted += [Bottleneck(b, f"blocks.{i}.res_blocks.{j}") for j, b in enumerate(res)]
+    return X3DFramesInBatch(stem, converted).eval()
