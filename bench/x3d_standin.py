@@ -63,9 +63,11 @@ class BottleneckBlock(nn.Module):  # pytorchvideo.models.resnet, as create_x3d_b
         self.norm_c = nn.BatchNorm3d(dim_out)
 
     def forward(self, x):
-        x = self.act_a(self.norm_a(self.conv_a(x)))
-        x = self.act_b(self.norm_b(self.conv_b(x)))
-        return self.norm_c(self.conv_c(x))
+        for name in ("conv_a", "norm_a", "act_a", "conv_b", "norm_b", "act_b", "conv_c", "norm_c"):
+            layer = getattr(self, name)
+            if layer is not None:  # as pytorchvideo: a layer set to None is skipped
+                x = layer(x)
+        return x
 
 
 class ResBlock(nn.Module):  # pytorchvideo.models.resnet, as create_x3d_res_block fills it
@@ -76,15 +78,16 @@ class ResBlock(nn.Module):  # pytorchvideo.models.resnet, as create_x3d_res_bloc
         self.branch1_norm = nn.BatchNorm3d(dim_out) if dim_in != dim_out else None  # none for a stride-only shortcut
         self.branch2 = BottleneckBlock(dim_in, dim_inner, dim_out, stride, se_ratio)
         self.activation = nn.ReLU()
+        self.branch_fusion = lambda x, y: x + y
 
     def forward(self, x):
         if self.branch1_conv is None:
-            x = x + self.branch2(x)
+            x = self.branch_fusion(x, self.branch2(x))
         else:
             shortcut = self.branch1_conv(x)
             if self.branch1_norm is not None:
                 shortcut = self.branch1_norm(shortcut)
-            x = shortcut + self.branch2(x)
+            x = self.branch_fusion(shortcut, self.branch2(x))
         return self.activation(x)
 
 
@@ -103,9 +106,10 @@ class Conv2plus1d(nn.Module):  # pytorchvideo.layers.convolutions; X3D puts the 
     def __init__(self, conv_t, conv_xy):
         super().__init__()
         self.conv_t, self.norm, self.activation, self.conv_xy = conv_t, None, None, conv_xy
+        self.conv_xy_first = False
 
     def forward(self, x):
-        return self.conv_xy(self.conv_t(x))
+        return self.conv_t(self.conv_xy(x)) if self.conv_xy_first else self.conv_xy(self.conv_t(x))
 
 
 class ResNetBasicStem(nn.Module):  # pytorchvideo.models.stem, as create_x3d_stem fills it

@@ -2,8 +2,9 @@
 """tools/framesinbatch.py against the eager network, for test_featureextraction: the X3D-M
 stand-in (pytorchvideo's module tree, BatchNorm with trained-looking statistics) converted,
 scripted and frozen as tools/backbone_export.py does, run at other batch sizes and clip lengths
-(also shorter than the temporal kernels); every layer's output in channels-last memory (the
-layout the speed depends on); and layers it does not know refused with the module's name.
+(also shorter than the temporal kernels); every layer's input and output in channels-last memory
+(the layout the speed depends on); convolution biases, missing and non-affine norms; and layers it
+does not know refused with the module's name.
 Prints one line per case; exit 1 on the first mismatch."""
 import copy
 import os
@@ -40,16 +41,40 @@ with torch.no_grad():
         rel = ((got - want).abs().max() / want.abs().max()).item()
         report(got.shape == want.shape and rel < 1e-5, f"clips {tuple(shape)}: relative difference {rel:.1e}")
 
-    # Every layer hands the next one channels-last frames: a planar (T, C, H, W) view would still
-    # be right, only several times slower (what the stem's reshape once did).
+    # Every layer takes and hands on channels-last frames: a planar (T, C, H, W) view would still
+    # be right, only several times slower (what the stem's reshape once did). At crop 64, where no
+    # stage is 1x1 (both layouts would look alike there).
     converted = convert_x3d(net.blocks)
-    layouts = []
-    converted.stem.register_forward_hook(lambda m, i, o: layouts.append(("stem", o.is_contiguous(memory_format=torch.channels_last))))
-    for n, block in enumerate(converted.blocks):
-        block.register_forward_hook(lambda m, i, o, n=n: layouts.append((f"block {n}", o.is_contiguous(memory_format=torch.channels_last))))
-    converted(torch.randn(1, 3, 16, 32, 32))
-    planar = [name for name, cl in layouts if not cl]
-    report(len(layouts) == 27 and not planar, f"{len(layouts)} layer outputs channels-last, planar: {planar or 'none'}")
+    checked, planar = [0], []
+
+    def layout(name):
+        def hook(module, inputs, output):
+            for what, t in [("input", inputs[0]), ("output", output)]:
+                if t.dim() == 4:
+                    checked[0] += 1
+                    if not t.is_contiguous(memory_format=torch.channels_last):
+                        planar.append(f"{name} {what}")
+        return hook
+
+    for name, module in converted.named_modules():
+        if type(module).__name__ in ("Stem", "PointwiseConv", "DepthwiseConv", "SqueezeExcite", "ResBlock"):
+            module.register_forward_hook(layout(name))
+    converted(torch.randn(1, 3, 16, 64, 64))
+    report(checked[0] > 200 and not planar, f"{checked[0]} layer inputs and outputs channels-last, planar: {planar or 'none'}")
+
+    # What pytorchvideo's modules allow and this X3D does not use: convolutions with a bias, a
+    # missing norm, a BatchNorm without affine parameters.
+    variant = copy.deepcopy(net)
+    b = variant.blocks[2].res_blocks[1].branch2
+    b.conv_a = nn.Conv3d(b.conv_a.in_channels, b.conv_a.out_channels, 1, bias=True).eval()
+    b.norm_a = None
+    b.norm_c = nn.BatchNorm3d(b.conv_c.out_channels, affine=False).eval()
+    b.norm_c.running_mean.uniform_(-0.2, 0.2)
+    b.norm_c.running_var.uniform_(0.5, 2.0)
+    x = torch.randn(2, 3, 16, 32, 32)
+    want, got = variant(x), script_backbone(copy.deepcopy(variant), "frames", x[:1])(x)
+    rel = ((got - want).abs().max() / want.abs().max()).item()
+    report(rel < 1e-5, f"conv bias, no norm_a, non-affine norm_c: relative difference {rel:.1e}")
 
     # What the conversion does not know is refused, naming the module.
     def refused(change, expect):
@@ -67,6 +92,9 @@ with torch.no_grad():
             "blocks.2.res_blocks.1.branch2.conv_b")
     refused(lambda m: setattr(m.blocks[0], "pool", nn.MaxPool3d(2)), "blocks.0")
     refused(lambda m: setattr(m.blocks[3].res_blocks[2].branch2, "norm_c", nn.BatchNorm3d(96, track_running_stats=False)),
-            "blocks.3.res_blocks.2.branch2.conv_c")
+            "blocks.3.res_blocks.2.branch2.norm_c")
+    refused(lambda m: m.blocks[1].res_blocks[1].branch2.norm_b[0].train(), "blocks.1.res_blocks.1.branch2.norm_b.0")
+    refused(lambda m: setattr(m.blocks[0].conv, "conv_xy_first", True), "blocks.0.conv")
+    refused(lambda m: setattr(m.blocks[2].res_blocks[0], "branch_fusion", lambda x, y: x * y), "blocks.2.res_blocks.0")
     refused(lambda m: setattr(m.blocks[4], "res_blocks", None), "blocks.4")
 sys.exit(1 if failed else 0)

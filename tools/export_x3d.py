@@ -18,7 +18,7 @@ Without internet on that machine, download the weights first
 
 --layout (backbone_export.py): frames, the default, rewrites the whole network with the frames in
 the batch in channels-last memory (framesinbatch.py; on the project's machine the X3D-M stand-in
-ran 1.8x faster than depthwise2d, README, feature extraction); depthwise2d keeps pytorchvideo's
+ran 1.9-2.2x faster than depthwise2d, README, feature extraction); depthwise2d keeps pytorchvideo's
 modules and swaps only the depthwise convolutions for 2-D ones (depthwise2d.py); conv3d keeps
 torch's conv3d. All three give the same features within float32 rounding.
 """

@@ -26,7 +26,8 @@ import torch.nn.functional as F
 from torch import nn
 
 
-# conv2d returns channels-last output when its input or its weight is channels-last.
+# Weights are stored channels-last: conv2d then returns channels-last output even for an input that
+# is not, so one stray layout cannot spread through the network.
 CHANNELS_LAST = torch.channels_last
 
 
@@ -42,13 +43,15 @@ def _conv3d(conv, where):
 
 
 def _fold(conv, norm, where):
-    """The convolution's weight and bias with an eval-mode BatchNorm3d after it folded in."""
+    """The convolution's weight and bias with an eval-mode BatchNorm3d after it (at `where`) folded
+    in; without a norm, copies of the convolution's own."""
     w = conv.weight.detach().clone()
     b = torch.zeros(w.shape[0]) if conv.bias is None else conv.bias.detach().clone()
     if norm is None:
         return w, b
     _need(isinstance(norm, nn.BatchNorm3d) and norm.track_running_stats and norm.running_mean is not None,
-          where, "the BatchNorm after it: expected a BatchNorm3d with running statistics")
+          where, "expected a BatchNorm3d with running statistics")
+    _need(not norm.training, where, "in training mode (call .eval() first: folding uses the running statistics)")
     scale = torch.rsqrt(norm.running_var.detach() + norm.eps)
     if norm.affine:
         scale = scale * norm.weight.detach()
@@ -62,15 +65,25 @@ def _is_relu(m):
     return isinstance(m, nn.ReLU)
 
 
+def _computes(module, want):
+    """Whether module(x) equals want(x) on a random probe: how Swish (pytorchvideo's own class) and
+    the branch fusion (a lambda) are recognised."""
+    x = torch.randn(64, generator=torch.Generator().manual_seed(0))  # not the caller's random stream
+    try:
+        return torch.allclose(module(x), want(x), rtol=1e-5, atol=1e-6)
+    except Exception:  # noqa: BLE001 - anything that cannot even run on a tensor is not it
+        return False
+
+
 class PointwiseConv(nn.Module):
     """A 1x1x1 Conv3d (spatial stride allowed) + BatchNorm as a 1x1 conv2d over the frames."""
 
-    def __init__(self, conv, norm, where):
+    def __init__(self, conv, norm, where, norm_where):
         super().__init__()
         _conv3d(conv, where)
         _need(conv.kernel_size == (1, 1, 1) and conv.groups == 1 and conv.stride[0] == 1 and conv.padding == (0, 0, 0),
               where, "expected a 1x1x1 convolution with temporal stride 1")
-        w, b = _fold(conv, norm, where)
+        w, b = _fold(conv, norm, norm_where)
         self.register_buffer("weight", w.view(w.shape[0], w.shape[1], 1, 1).contiguous(memory_format=CHANNELS_LAST))
         self.register_buffer("bias", b)
         self.stride = (conv.stride[1], conv.stride[2])
@@ -83,14 +96,14 @@ class DepthwiseConv(nn.Module):
     """A depthwise kt x kh x kw Conv3d (temporal stride 1, padding kt // 2) + BatchNorm, over
     (B*T, C, H, W) channels-last frames: one depthwise conv2d per temporal tap."""
 
-    def __init__(self, conv, norm, where):
+    def __init__(self, conv, norm, where, norm_where):
         super().__init__()
         _conv3d(conv, where)
         kt = conv.kernel_size[0]
         _need(conv.groups == conv.in_channels == conv.out_channels and kt % 2 == 1 and conv.stride[0] == 1
               and conv.dilation[0] == 1 and conv.padding[0] == kt // 2, where,
               "expected a depthwise convolution with an odd temporal kernel, temporal stride 1 and padding kt // 2")
-        w, b = _fold(conv, norm, where)  # (C, 1, kt, kh, kw)
+        w, b = _fold(conv, norm, norm_where)  # (C, 1, kt, kh, kw)
         self.register_buffer("taps", w.permute(2, 0, 1, 3, 4).contiguous())  # (kt, C, 1, kh, kw)
         self.register_buffer("bias", b)
         self.channels = conv.in_channels
@@ -146,12 +159,7 @@ class NoExcite(nn.Module):
         return x
 
 
-class Identity(nn.Module):
-    def forward(self, x):
-        return x
-
-
-class Bottleneck(nn.Module):
+class ResBlock(nn.Module):
     """pytorchvideo's ResBlock around an X3D BottleneckBlock: conv_a, BN, ReLU, depthwise conv_b,
     BN, SE (or none), Swish, conv_c, BN; plus the shortcut; ReLU."""
 
@@ -161,28 +169,28 @@ class Bottleneck(nn.Module):
               "expected pytorchvideo's ResBlock")
         fusion = getattr(block, "branch_fusion", None)
         if fusion is not None:
-            two, three = torch.full((1,), 2.0), torch.full((1,), 3.0)
-            _need(float(fusion(two, three)) == 5.0, where, "branch_fusion is not an addition")
+            y = torch.linspace(-3.0, 3.0, 64)
+            _need(_computes(lambda x: fusion(x, y), lambda x: x + y), where, "branch_fusion is not an addition")
         _need(_is_relu(block.activation), where, "expected a ReLU after the addition")
         if block.branch1_conv is None:
             _need(block.branch1_norm is None, where, "a shortcut norm without a shortcut convolution")
-            self.shortcut = Identity()
+            self.shortcut = nn.Identity()
         else:
-            self.shortcut = PointwiseConv(block.branch1_conv, block.branch1_norm, where + ".branch1_conv")
+            self.shortcut = PointwiseConv(block.branch1_conv, block.branch1_norm, where + ".branch1_conv", where + ".branch1_norm")
         b = block.branch2
         b2 = where + ".branch2"
         _need(all(hasattr(b, a) for a in ("conv_a", "norm_a", "act_a", "conv_b", "norm_b", "act_b", "conv_c", "norm_c")),
               b2, "expected pytorchvideo's BottleneckBlock")
         _need(_is_relu(b.act_a), b2 + ".act_a", "expected ReLU")
-        _need(type(b.act_b).__name__ == "Swish", b2 + ".act_b", "expected Swish")
-        self.conv_a = PointwiseConv(b.conv_a, b.norm_a, b2 + ".conv_a")
-        norm_b, se = b.norm_b, None
+        _need(_computes(b.act_b, lambda x: x * torch.sigmoid(x)), b2 + ".act_b", "expected Swish")
+        self.conv_a = PointwiseConv(b.conv_a, b.norm_a, b2 + ".conv_a", b2 + ".norm_a")
+        norm_b, se, norm_b_where = b.norm_b, None, b2 + ".norm_b"
         if isinstance(norm_b, nn.Sequential):  # X3D: Sequential(BatchNorm3d, SqueezeExcitation or Identity)
             _need(len(norm_b) == 2, b2 + ".norm_b", "expected (BatchNorm3d, SE or Identity)")
-            norm_b, se = norm_b[0], norm_b[1]
-        self.conv_b = DepthwiseConv(b.conv_b, norm_b, b2 + ".conv_b")
+            norm_b, se, norm_b_where = norm_b[0], norm_b[1], b2 + ".norm_b.0"
+        self.conv_b = DepthwiseConv(b.conv_b, norm_b, b2 + ".conv_b", norm_b_where)
         self.se = NoExcite() if se is None or isinstance(se, nn.Identity) else SqueezeExcite(se, b2 + ".norm_b.1")
-        self.conv_c = PointwiseConv(b.conv_c, b.norm_c, b2 + ".conv_c")
+        self.conv_c = PointwiseConv(b.conv_c, b.norm_c, b2 + ".conv_c", b2 + ".norm_c")
 
     def forward(self, x, t: int):
         shortcut = self.shortcut(x)
@@ -203,6 +211,7 @@ class Stem(nn.Module):
               "expected ResNetBasicStem(Conv2plus1d)")
         _need(getattr(conv, "norm", None) is None and getattr(conv, "activation", None) is None,
               where + ".conv", "expected no norm or activation between the two convolutions")
+        _need(not getattr(conv, "conv_xy_first", False), where + ".conv", "expected conv_t (spatial) before conv_xy (temporal)")
         _need(getattr(stem, "pool", None) is None and _is_relu(stem.activation), where, "expected ReLU and no pooling")
         spatial = _conv3d(conv.conv_t, where + ".conv.conv_t")
         _need(spatial.kernel_size[0] == 1 and spatial.stride[0] == 1 and spatial.padding[0] == 0 and spatial.groups == 1,
@@ -213,7 +222,7 @@ class Stem(nn.Module):
               and temporal.kernel_size[1:] == (1, 1) and kt % 2 == 1 and temporal.stride == (1, 1, 1)
               and temporal.dilation == (1, 1, 1) and temporal.padding == (kt // 2, 0, 0),
               where + ".conv.conv_xy", "expected a depthwise (kt, 1, 1) convolution, stride 1, padding kt // 2")
-        ws, bs = _fold(spatial, None, where)
+        ws, bs = _fold(spatial, None, where)  # no norm: the weight and bias as they are
         self.register_buffer("spatial_weight", ws[:, :, 0].contiguous(memory_format=CHANNELS_LAST))
         self.register_buffer("spatial_bias", bs)
         wt, bt = _fold(temporal, stem.norm, where + ".norm")
@@ -238,7 +247,7 @@ class Stem(nn.Module):
 
 
 class X3DFramesInBatch(nn.Module):
-    def __init__(self, stem, blocks: List[Bottleneck]):
+    def __init__(self, stem, blocks: List[ResBlock]):
         super().__init__()
         self.stem = stem
         self.blocks = nn.ModuleList(blocks)
@@ -264,5 +273,5 @@ def convert_x3d(blocks):
     for i, stage in enumerate(blocks[1:], start=1):
         res = getattr(stage, "res_blocks", None)
         _need(res is not None, f"blocks.{i}", "expected pytorchvideo's ResStage")
-        converted += [Bottleneck(b, f"blocks.{i}.res_blocks.{j}") for j, b in enumerate(res)]
+        converted += [ResBlock(b, f"blocks.{i}.res_blocks.{j}") for j, b in enumerate(res)]
     return X3DFramesInBatch(stem, converted).eval()
