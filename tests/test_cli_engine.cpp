@@ -197,6 +197,11 @@ private Q_SLOTS:
         QCOMPARE(resumeDone.code, 1);
         QVERIFY(resumeDone.err.contains(QStringLiteral("nothing to resume")));
         QCOMPARE(runXtas({QStringLiteral("train"), QStringLiteral("--data"), m_data, QStringLiteral("--out"), QStringLiteral("x"), QStringLiteral("--arch"), QStringLiteral("lstm")}).code, 2);
+        const Run noVal = runXtas({QStringLiteral("train"), QStringLiteral("--data"), m_data, QStringLiteral("--out"), m_dir.filePath(QStringLiteral("x")),
+                                   QStringLiteral("--validate-every"), QStringLiteral("5")});
+        QCOMPARE(noVal.code, 2);
+        QVERIFY2(noVal.err.contains(QStringLiteral("--validate-every: needs --val")), qPrintable(noVal.err));
+        QVERIFY(!QFileInfo::exists(m_dir.filePath(QStringLiteral("x"))));
 
         // Features of another dimension than the model's.
         const QString other = m_dir.filePath(QStringLiteral("ds64"));

@@ -79,6 +79,8 @@ int runTrain(const QStringList &args)
         !intOption(parser, QStringLiteral("threads"), 1, 1024, &threads) ||
         !intOption(parser, QStringLiteral("validate-every"), 1, 100000, &train.validateEvery))
         return 2;
+    if (parser.isSet(QStringLiteral("validate-every")) && parser.value(QStringLiteral("val")).isEmpty())
+        return usageError(parser, QStringLiteral("train"), QStringLiteral("--validate-every: needs --val (the split to validate on)"));
     if (layers > 0)
         train.config.layersPG = train.config.layersR = layers;
     if (!intOption(parser, QStringLiteral("layers-pg"), 1, 24, &train.config.layersPG) ||
