@@ -282,6 +282,32 @@ private Q_SLOTS:
         QCOMPARE(testStreams, 2);
     }
 
+    // predict writes and records its streams 64 at a time (predictions.json is rewritten per batch,
+    // not per stream): a split of 66 streams crosses that boundary, and every stream of both
+    // batches has its files and its record.
+    void predictRecordsStreamsPastOneBatch()
+    {
+        const QString data = m_dir.filePath(QStringLiteral("ds66"));
+        const Run synth = runXtas({QStringLiteral("synth"), QStringLiteral("--out"), data, QStringLiteral("--no-video"),
+                                   QStringLiteral("--hand-train"), QStringLiteral("1"), QStringLiteral("--hand-val"), QStringLiteral("0"),
+                                   QStringLiteral("--robot-train"), QStringLiteral("0"), QStringLiteral("--robot-val"), QStringLiteral("0"),
+                                   QStringLiteral("--robot-test"), QStringLiteral("33"), QStringLiteral("--robot-cal"), QStringLiteral("0"),
+                                   QStringLiteral("--length-scale"), QStringLiteral("0.05")});
+        QVERIFY2(synth.code == 0, qPrintable(synth.err));
+        const QString pred = m_dir.filePath(QStringLiteral("pred66"));
+        const Run predict = runXtas({QStringLiteral("predict"), QStringLiteral("--model"), m_bundle, QStringLiteral("--data"), data,
+                                     QStringLiteral("--split"), QStringLiteral("robot_test"), QStringLiteral("--out"), pred});
+        QVERIFY2(predict.code == 0, qPrintable(predict.err));
+        QVERIFY2(predict.err.contains(QStringLiteral("[66/66]")), qPrintable(predict.err.right(300)));
+        const QJsonObject streams = readJson(pred + QStringLiteral("/predictions.json")).value(QStringLiteral("streams")).toObject();
+        QCOMPARE(streams.size(), 66);
+        for (const QString &name : streams.keys()) {
+            QVERIFY2(QFileInfo::exists(pred + QLatin1Char('/') + name + QStringLiteral(".logits.npy")), qPrintable(name));
+            QVERIFY2(QFileInfo::exists(pred + QLatin1Char('/') + name + QStringLiteral(".txt")), qPrintable(name));
+            QCOMPARE(streams.value(name).toObject().value(QStringLiteral("split")).toString(), QStringLiteral("robot_test"));
+        }
+    }
+
     // xtas vlm reads each stream's logits with the temperature its predictions.json record gives
     // (with or without --model), else --model's, else 1; it warns when --model did not predict the
     // stream. The same temperature gives the same flags and answers.
