@@ -93,7 +93,7 @@ with torch.no_grad():
     refused(lambda m: setattr(m.blocks[0], "pool", nn.MaxPool3d(2)), "blocks.0")
     refused(lambda m: setattr(m.blocks[3].res_blocks[2].branch2, "norm_c", nn.BatchNorm3d(96, track_running_stats=False)),
             "blocks.3.res_blocks.2.branch2.norm_c")
-    refused(lambda m: m.blocks[1].res_blocks[1].branch2.norm_b[0].train(), "blocks.1.res_blocks.1.branch2.norm_b.0")
+    refused(lambda m: m.blocks[1].res_blocks[1].branch2.norm_b[0].train(), "blocks.1.res_blocks.1.branch2.norm_b.0: in training mode: call .eval()")
     refused(lambda m: setattr(m.blocks[0].conv, "conv_xy_first", True), "blocks.0.conv")
     refused(lambda m: setattr(m.blocks[2].res_blocks[0], "branch_fusion", lambda x, y: x * y), "blocks.2.res_blocks.0")
     refused(lambda m: setattr(m.blocks[4], "res_blocks", None), "blocks.4")

@@ -31,9 +31,9 @@ from torch import nn
 CHANNELS_LAST = torch.channels_last
 
 
-def _need(ok, where, what):
+def _need(ok, where, what, hint="not an X3D layer this conversion knows (use --layout depthwise2d)"):
     if not ok:
-        raise ValueError(f"{where}: {what}: not an X3D layer this conversion knows (use --layout depthwise2d)")
+        raise ValueError(f"{where}: {what}: {hint}")
 
 
 def _conv3d(conv, where):
@@ -51,7 +51,7 @@ def _fold(conv, norm, where):
         return w, b
     _need(isinstance(norm, nn.BatchNorm3d) and norm.track_running_stats and norm.running_mean is not None,
           where, "expected a BatchNorm3d with running statistics")
-    _need(not norm.training, where, "in training mode (call .eval() first: folding uses the running statistics)")
+    _need(not norm.training, where, "in training mode", "call .eval() first: folding uses the running statistics")
     scale = torch.rsqrt(norm.running_var.detach() + norm.eps)
     if norm.affine:
         scale = scale * norm.weight.detach()
