@@ -116,6 +116,8 @@ add_library(xtas_ml STATIC
   ml/splitinference.h ml/splitinference.cpp
   ml/overlaypredictor.h ml/overlaypredictor.cpp
   ml/featureextractor.h ml/featureextractor.cpp
+  ml/x3dops.h ml/x3dops.cpp
+  ml/x3dkernels.h ml/x3dkernels.cpp
   ml/backboneprobe.h ml/backboneprobe.cpp
   ml/device.h ml/device.cpp
   experiments/trainedbundle.h experiments/trainedbundle.cpp
@@ -138,4 +140,15 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILE
   set_source_files_properties(ml/torchmasks_avx512.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON
                               COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq")
   target_compile_definitions(xtas_ml PRIVATE XTAS_TORCHMASKS_AVX512)
+  # The X3D kernels likewise (ml/x3dkernels.h): AVX-512F where the CPU has it.
+  target_sources(xtas_ml PRIVATE ml/x3dkernels_avx512.cpp)
+  set_source_files_properties(ml/x3dkernels_avx512.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON COMPILE_OPTIONS "-mavx512f")
+  target_compile_definitions(xtas_ml PRIVATE XTAS_X3DKERNELS_AVX512)
 endif()
+set_source_files_properties(ml/x3dkernels.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+# at::parallel_for is an OpenMP loop in the header, serial in a file built without OpenMP: the X3D
+# ops' file is built with it (and so without the precompiled header) and runs on torch's threads,
+# the same libgomp that libtorch uses.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+set_source_files_properties(ml/x3dops.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON COMPILE_OPTIONS "${OpenMP_CXX_FLAGS}")
+target_link_libraries(xtas_ml PRIVATE ${OpenMP_CXX_LIBRARIES})

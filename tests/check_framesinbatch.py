@@ -57,7 +57,7 @@ with torch.no_grad():
         return hook
 
     for name, module in converted.named_modules():
-        if type(module).__name__ in ("Stem", "PointwiseConv", "DepthwiseConv", "SqueezeExcite", "ResBlock"):
+        if type(module).__name__ in ("Stem", "PointwiseConv", "DepthwiseConv", "ResBlock"):
             module.register_forward_hook(layout(name))
     converted(torch.randn(1, 3, 16, 64, 64))
     report(checked[0] > 200 and not planar, f"{checked[0]} layer inputs and outputs channels-last, planar: {planar or 'none'}")

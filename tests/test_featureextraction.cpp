@@ -617,6 +617,20 @@ void TestFeatureExtraction::exportLayoutsAgree()
     QVERIFY2(byPlanar < 1e-5, qPrintable(QString::number(byPlanar)));
     QVERIFY2(byFrames < 1e-5, qPrintable(QString::number(byFrames)));
     QVERIFY2(byBatch < 1e-5, qPrintable(QString::number(byBatch)));
+
+    // At crop 96 the frames are wide enough (48 to 3 pixels) for the depthwise kernel's runs of 8
+    // outputs, stride 1 and 2 (ml/x3dkernels.h), which crop 32 never reaches.
+    ExtractOptions wide = small(1, 2);
+    wide.crop = 96;
+    wide.shortSide = 108;
+    auto planarWide = FeatureExtractor::open(files[QStringLiteral("depthwise2d")], wide);
+    auto framesWide = FeatureExtractor::open(files[QStringLiteral("frames")], wide);
+    QVERIFY2(planarWide.ok() && framesWide.ok(), qPrintable(planarWide.error() + framesWide.error()));
+    const auto pw = planarWide->extract(m_video), fw = framesWide->extract(m_video);
+    QVERIFY2(pw.ok() && fw.ok(), qPrintable(pw.error() + fw.error()));
+    const double byWide = relativeDifference(*fw, *pw);
+    qInfo("at crop 96, frames against depthwise2d %.1e (relative)", byWide);
+    QVERIFY2(byWide < 1e-5, qPrintable(QString::number(byWide)));
 }
 
 void TestFeatureExtraction::pools5dOutput()

@@ -6,11 +6,16 @@ in and out of each of them, a BatchNorm after every convolution and Swish as two
 tensor between two layers is (B*T, C, H, W) in channels-last memory, so nothing is copied between
 layers:
 - a 1x1x1 convolution is a 1x1 conv2d, with its BatchNorm folded into weight and bias;
-- a depthwise kt x kh x kw convolution is kt depthwise conv2d calls, one per temporal tap, the
-  outer taps added into the frames they reach (zero padding at the clip's ends), BatchNorm folded;
+- a depthwise kt x kh x kw convolution is one op, xtas::depthwise3d, zero padding at the clip's
+  ends, BatchNorm folded, with the ReLU before it and the Swish after it, and X3D's
+  squeeze-and-excitation (which averages over (T, H, W) of each clip) between the two where the
+  block has one (xtas::depthwise3d_excite_silu);
 - X3D's stem: its (1, 3, 3) convolution is a 3x3 conv2d per frame, its depthwise (5, 1, 1) one a
   (5, 1) depthwise conv2d over the (B, C, T, H*W) view, BatchNorm folded;
-- squeeze-and-excitation averages over (T, H, W) of each clip; Swish is one silu pass.
+- the residual sum and its ReLU are one pass (aten::_add_relu_).
+The xtas:: ops are xtas's own kernels (core/ml/x3dops.cpp: one or two passes over memory where
+torch's operations make one each, measured in the README, Benchmarks); tools/x3d_ops.py defines
+them for Python with reference implementations, for the export's checks.
 Float32 throughout: the arithmetic is the network's, only the summation order differs (and the
 folded BatchNorm rounds once instead of twice).
 
@@ -24,6 +29,8 @@ from typing import List
 import torch
 import torch.nn.functional as F
 from torch import nn
+
+import x3d_ops  # noqa: F401 - defines torch.ops.xtas
 
 
 # Weights are stored channels-last: conv2d then returns channels-last output even for an input that
@@ -93,70 +100,44 @@ class PointwiseConv(nn.Module):
 
 
 class DepthwiseConv(nn.Module):
-    """A depthwise kt x kh x kw Conv3d (temporal stride 1, padding kt // 2) + BatchNorm, over
-    (B*T, C, H, W) channels-last frames: one depthwise conv2d per temporal tap."""
+    """A depthwise kt x kh x kw Conv3d (temporal stride 1, padding kt // 2, dilation 1) + BatchNorm
+    over (B*T, C, H, W) channels-last frames, of relu(x) (the ReLU before it), then the Swish after
+    it, with fvcore's SqueezeExcitation between the two where `se` is one (3-D: channel weights
+    from each clip's mean over (T, H, W)): xtas::depthwise3d or xtas::depthwise3d_excite_silu
+    (tools/x3d_ops.py), one pass over memory in xtas, or two with the excitation."""
 
-    def __init__(self, conv, norm, where, norm_where):
+    def __init__(self, conv, norm, se, where, norm_where, se_where):
         super().__init__()
         _conv3d(conv, where)
         kt = conv.kernel_size[0]
         _need(conv.groups == conv.in_channels == conv.out_channels and kt % 2 == 1 and conv.stride[0] == 1
-              and conv.dilation[0] == 1 and conv.padding[0] == kt // 2, where,
-              "expected a depthwise convolution with an odd temporal kernel, temporal stride 1 and padding kt // 2")
+              and conv.dilation == (1, 1, 1) and conv.padding[0] == kt // 2, where,
+              "expected a depthwise convolution with an odd temporal kernel, temporal stride 1, padding kt // 2 and dilation 1")
         w, b = _fold(conv, norm, norm_where)  # (C, 1, kt, kh, kw)
         self.register_buffer("taps", w.permute(2, 0, 1, 3, 4).contiguous())  # (kt, C, 1, kh, kw)
         self.register_buffer("bias", b)
-        self.channels = conv.in_channels
-        self.kt = kt
-        self.stride = (conv.stride[1], conv.stride[2])
-        self.padding = (conv.padding[1], conv.padding[2])
-        self.dilation = (conv.dilation[1], conv.dilation[2])
+        self.stride = [conv.stride[1], conv.stride[2]]
+        self.padding = [conv.padding[1], conv.padding[2]]
+        self.excite = se is not None
+        if se is None:  # placeholders TorchScript can type; never used
+            se_weights = [torch.zeros(0, 0), torch.zeros(0), torch.zeros(0, 0), torch.zeros(0)]
+        else:
+            block = getattr(se, "block", None)
+            _need(isinstance(block, nn.Sequential) and len(block) == 4 and _is_relu(block[1])
+                  and isinstance(block[3], nn.Sigmoid), se_where, "expected SqueezeExcitation(conv, ReLU, conv, Sigmoid)")
+            fc1, fc2 = _conv3d(block[0], se_where + ".block.0"), _conv3d(block[2], se_where + ".block.2")
+            _need(fc1.kernel_size == (1, 1, 1) and fc2.kernel_size == (1, 1, 1) and fc1.bias is not None
+                  and fc2.bias is not None, se_where, "expected 1x1x1 convolutions with bias")
+            se_weights = [fc1.weight.detach().flatten(1).clone(), fc1.bias.detach().clone(),
+                          fc2.weight.detach().flatten(1).clone(), fc2.bias.detach().clone()]
+        for name, value in zip(("w1", "b1", "w2", "b2"), se_weights):
+            self.register_buffer(name, value)
 
     def forward(self, x, t: int):
-        c = self.channels
-        pad = self.kt // 2
-        out = F.conv2d(x, self.taps[pad], self.bias, self.stride, self.padding, self.dilation, c)
-        h, w = x.shape[2], x.shape[3]
-        ho, wo = out.shape[2], out.shape[3]
-        frames = x.permute(0, 2, 3, 1).reshape(-1, t, h, w, c)
-        into = out.permute(0, 2, 3, 1).view(-1, t, ho, wo, c)  # a view: the taps add into out
-        for k in range(self.kt):
-            d = k - pad  # output frame s reads input frame s + d
-            if d != 0 and abs(d) < t:
-                lo = max(0, -d)
-                hi = min(t, t - d)
-                src = frames[:, lo + d:hi + d].reshape(-1, h, w, c).permute(0, 3, 1, 2)
-                y = F.conv2d(src, self.taps[k], None, self.stride, self.padding, self.dilation, c)
-                into[:, lo:hi].add_(y.permute(0, 2, 3, 1).reshape(-1, hi - lo, ho, wo, c))
-        return out
-
-
-class SqueezeExcite(nn.Module):
-    """fvcore's SqueezeExcitation (3-D): channel weights from each clip's mean over (T, H, W)."""
-
-    def __init__(self, se, where):
-        super().__init__()
-        block = getattr(se, "block", None)
-        _need(isinstance(block, nn.Sequential) and len(block) == 4 and _is_relu(block[1])
-              and isinstance(block[3], nn.Sigmoid), where, "expected SqueezeExcitation(conv, ReLU, conv, Sigmoid)")
-        fc1, fc2 = _conv3d(block[0], where + ".block.0"), _conv3d(block[2], where + ".block.2")
-        _need(fc1.kernel_size == (1, 1, 1) and fc2.kernel_size == (1, 1, 1) and fc1.bias is not None
-              and fc2.bias is not None, where, "expected 1x1x1 convolutions with bias")
-        self.register_buffer("w1", fc1.weight.detach().flatten(1).clone())
-        self.register_buffer("b1", fc1.bias.detach().clone())
-        self.register_buffer("w2", fc2.weight.detach().flatten(1).clone())
-        self.register_buffer("b2", fc2.bias.detach().clone())
-
-    def forward(self, x, t: int):
-        c, h, w = x.shape[1], x.shape[2], x.shape[3]
-        clips = x.permute(0, 2, 3, 1).reshape(-1, t * h * w, c)
-        s = torch.sigmoid(F.linear(torch.relu(F.linear(clips.mean(1), self.w1, self.b1)), self.w2, self.b2))
-        return (clips * s.unsqueeze(1)).view(-1, h, w, c).permute(0, 3, 1, 2)
-
-
-class NoExcite(nn.Module):
-    def forward(self, x, t: int):
-        return x
+        if self.excite:
+            return torch.ops.xtas.depthwise3d_excite_silu(x, self.taps, self.bias, t, self.stride, self.padding, True,
+                                                          self.w1, self.b1, self.w2, self.b2)
+        return torch.ops.xtas.depthwise3d(x, self.taps, self.bias, t, self.stride, self.padding, True, True)
 
 
 class ResBlock(nn.Module):
@@ -188,16 +169,15 @@ class ResBlock(nn.Module):
         if isinstance(norm_b, nn.Sequential):  # X3D: Sequential(BatchNorm3d, SqueezeExcitation or Identity)
             _need(len(norm_b) == 2, b2 + ".norm_b", "expected (BatchNorm3d, SE or Identity)")
             norm_b, se, norm_b_where = norm_b[0], norm_b[1], b2 + ".norm_b.0"
-        self.conv_b = DepthwiseConv(b.conv_b, norm_b, b2 + ".conv_b", norm_b_where)
-        self.se = NoExcite() if se is None or isinstance(se, nn.Identity) else SqueezeExcite(se, b2 + ".norm_b.1")
+        # conv_a's ReLU is applied as conv_b reads, the SE and Swish as it writes.
+        self.conv_b = DepthwiseConv(b.conv_b, norm_b, None if isinstance(se, nn.Identity) else se, b2 + ".conv_b",
+                                    norm_b_where, b2 + ".norm_b.1")
         self.conv_c = PointwiseConv(b.conv_c, b.norm_c, b2 + ".conv_c", b2 + ".norm_c")
 
     def forward(self, x, t: int):
         shortcut = self.shortcut(x)
-        y = torch.relu_(self.conv_a(x))
-        y = F.silu(self.se(self.conv_b(y, t), t), inplace=True)
-        y = self.conv_c(y)
-        return torch.relu_(y.add_(shortcut))
+        y = self.conv_b(self.conv_a(x), t)
+        return torch.ops.aten._add_relu_(self.conv_c(y), shortcut)  # one pass for the sum and its ReLU
 
 
 class Stem(nn.Module):

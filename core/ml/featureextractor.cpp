@@ -4,6 +4,7 @@
 #include "data/datasetmanifest.h"
 #include "media/videoprobe.h"
 #include "ml/torchutil.h"
+#include "ml/x3dops.h"
 
 #include <torch/script.h>
 
@@ -246,6 +247,7 @@ Expected<FeatureExtractor> FeatureExtractor::open(const QString &backbonePath, c
     d.options.crop = d.preprocess.crop;
     d.options.shortSide = d.preprocess.shortSide;
     ml::keepFreedMemory();
+    ml::registerX3dOps(); // the ops a frames-in-batch export calls
     try {
         d.module = torch::jit::load(backbonePath.toStdString(), ml::device());
         d.module.eval();
