@@ -65,7 +65,7 @@ def _define():
     lib = torch.library.Library("xtas", "DEF")
     for name, schema in SCHEMAS.items():
         lib.define(schema)
-        lib.impl(name, REFERENCES[name], "CPU")
+        lib.impl(name, REFERENCES[name], "CompositeExplicitAutograd")  # any device
     return lib
 
 

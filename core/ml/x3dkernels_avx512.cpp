@@ -1,4 +1,4 @@
-// ml/x3dkernels.h's AVX-512 copies: this file alone is compiled with -mavx512f... (core/CMakeLists.txt),
+// ml/x3dkernels.h's kernels: this file alone is compiled with -mavx512f (core/CMakeLists.txt),
 // and x3dkernels.cpp calls it only on a CPU that has them. Everything here has internal linkage
 // except the entry points, so no AVX-512 copy of an inline function can serve the baseline.
 #include "ml/x3dkernels.h"
@@ -21,11 +21,12 @@ struct Row {
     std::int64_t f, dtLo, dtHi, h0, iLo, iHi;
 };
 
-// e^x, Cephes' expf: x = n ln2 + r, |r| <= ln2 / 2, e^r by its polynomial, times 2^n; x clamped
-// to where float e^x is finite (silu16 is checked to 4e-7 relative in tests/test_x3dkernels.cpp).
+// e^x, Cephes' expf: x = n ln2 + r, |r| <= ln2 / 2, e^r by its polynomial, times 2^n. x is clamped
+// to [-88.38, 100]: e^x is then at least float's smallest normal number, and +inf (as expf gives)
+// for x above 88.72.
 inline __m512 exp16(__m512 x)
 {
-    x = _mm512_min_ps(_mm512_max_ps(x, _mm512_set1_ps(-88.3762626647949f)), _mm512_set1_ps(88.3762626647949f));
+    x = _mm512_min_ps(_mm512_max_ps(x, _mm512_set1_ps(-88.3762626647949f)), _mm512_set1_ps(100.0f));
     const __m512 n = _mm512_roundscale_ps(_mm512_mul_ps(x, _mm512_set1_ps(1.44269504088896341f)), _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
     __m512 r = _mm512_fnmadd_ps(n, _mm512_set1_ps(0.693359375f), x);
     r = _mm512_fnmadd_ps(n, _mm512_set1_ps(-2.12194440e-4f), r);
@@ -40,12 +41,17 @@ inline __m512 exp16(__m512 x)
 }
 
 // y * sigmoid(y) = y / (1 + e^-y), the reciprocal from its 14-bit estimate and one Newton step (a
-// division costs as much as the rest together; d = +inf, where e^-y overflows, gives 0).
+// division costs as much as the rest together). Below y = -87.3 the reciprocal is no longer a
+// normal float and the result loses precision, down to -0 (the true value is under 1e-36 in
+// size); -inf gives NaN and NaN stays NaN, as y / (1 + e^-y) does in float
+// (tests/test_x3dkernels.cpp).
 inline __m512 silu16(__m512 y)
 {
     const __m512 d = _mm512_add_ps(_mm512_set1_ps(1.0f), exp16(_mm512_sub_ps(_mm512_setzero_ps(), y)));
     __m512 r = _mm512_rcp14_ps(d);
     r = _mm512_mul_ps(r, _mm512_fnmadd_ps(d, r, _mm512_set1_ps(2.0f)));
+    // d = +inf: the Newton step is 0 * NaN there; 1 / inf is 0.
+    r = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(d, _mm512_set1_ps(__builtin_huge_valf()), _CMP_EQ_OQ), r, _mm512_setzero_ps());
     return _mm512_mul_ps(y, r);
 }
 
@@ -54,7 +60,7 @@ template <bool Relu>
 inline __m512 input16(__mmask16 mask, const float *p)
 {
     const __m512 v = _mm512_maskz_loadu_ps(mask, p);
-    return Relu ? _mm512_max_ps(v, _mm512_setzero_ps()) : v;
+    return Relu ? _mm512_max_ps(_mm512_setzero_ps(), v) : v; // max returns its second operand for a NaN: NaN stays
 }
 
 // A tile: kPixels outputs of one row x kBlocks blocks of 16 channels, 8 accumulators in registers
@@ -65,7 +71,7 @@ constexpr int kPixels = 4, kBlocks = 2, kGroup = 16 * kBlocks;
 
 // Outputs wo0 .. wo0 + n - 1 (n <= kPixels) of one row, for the channels c0 .. c0 + kGroup - 1
 // (masks[q]: which of block q's exist). Unchecked: n == kPixels and every tap lies inside the
-// frame horizontally. The taps are summed in the portable copy's order.
+// frame horizontally. The taps are summed in the order dt, i, j, as run() sums them.
 template <bool Checked, bool Relu>
 inline void tile(const DepthwiseShape &s, const Row &r, const float *x, const float *taps, const float *bias, const __mmask16 *masks,
                  float *o, __m512 *rowSum, std::int64_t wo0, std::int64_t n, std::int64_t c0)
