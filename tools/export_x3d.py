@@ -17,10 +17,12 @@ Without internet on that machine, download the weights first
 --weights X3D_M.pyth. The xtas programs themselves never download anything.
 
 --layout (backbone_export.py): frames, the default, rewrites the whole network with the frames in
-the batch in channels-last memory (framesinbatch.py; on the project's machine the X3D-M stand-in
-ran 1.9-2.2x faster than depthwise2d, README, feature extraction); depthwise2d keeps pytorchvideo's
-modules and swaps only the depthwise convolutions for 2-D ones (depthwise2d.py); conv3d keeps
-torch's conv3d. All three give the same features within float32 rounding.
+the batch in channels-last memory, its depthwise convolutions as xtas's own ops (framesinbatch.py,
+x3d_ops.py; on the project's machine the X3D-M stand-in ran 2.7x faster than depthwise2d, README,
+feature extraction). Such a file loads in xtas, and in Python after `import x3d_ops`. depthwise2d
+keeps pytorchvideo's modules and swaps only the depthwise convolutions for 2-D ones
+(depthwise2d.py); conv3d keeps torch's conv3d. Both load anywhere TorchScript does. All three
+give the same features within float32 rounding.
 """
 import argparse
 import json
