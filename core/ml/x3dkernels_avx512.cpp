@@ -69,6 +69,36 @@ inline __m512 input16(__mmask16 mask, const float *p)
 // cache lines (measured 2x slower). The general path: borders, other kernels and strides.
 constexpr int kPixels = 4, kBlocks = 2, kGroup = 16 * kBlocks;
 
+// acc[p][q] = block q's bias, for the P outputs of a tile.
+template <int P>
+__attribute__((always_inline)) inline void startTile(__m512 (&acc)[P][kBlocks], const float *bias, const __mmask16 *masks)
+{
+#pragma GCC unroll 2
+    for (int q = 0; q < kBlocks; ++q) {
+        const __m512 b = _mm512_maskz_loadu_ps(masks[q], bias + 16 * q);
+#pragma GCC unroll 8
+        for (int p = 0; p < P; ++p)
+            acc[p][q] = b;
+    }
+}
+
+// The first n of a tile's P outputs stored at o (one output every C floats), through the Swish
+// where s.silu, and added into rowSum (before the Swish) where it is not null.
+template <int P>
+__attribute__((always_inline)) inline void storeTile(const __m512 (&acc)[P][kBlocks], const DepthwiseShape &s, const __mmask16 *masks,
+                                                     float *o, __m512 *rowSum, std::int64_t n)
+{
+#pragma GCC unroll 8
+    for (int p = 0; p < P; ++p)
+        if (p < n)
+#pragma GCC unroll 2
+            for (int q = 0; q < kBlocks; ++q) {
+                _mm512_mask_storeu_ps(o + p * s.channels + 16 * q, masks[q], s.silu ? silu16(acc[p][q]) : acc[p][q]);
+                if (rowSum)
+                    rowSum[q] = _mm512_add_ps(rowSum[q], acc[p][q]);
+            }
+}
+
 // Outputs wo0 .. wo0 + n - 1 (n <= kPixels) of one row, for the channels c0 .. c0 + kGroup - 1
 // (masks[q]: which of block q's exist). Unchecked: n == kPixels and every tap lies inside the
 // frame horizontally. The taps are summed in the order dt, i, j, as run() sums them.
@@ -80,13 +110,7 @@ inline void tile(const DepthwiseShape &s, const Row &r, const float *x, const fl
     const std::int64_t C = s.channels, W = s.width, H = s.height, kh = s.kh, kw = s.kw, pt = s.kt / 2, sw = s.strideW;
     const std::int64_t w0 = wo0 * sw - s.padW;
     __m512 acc[kPixels][kBlocks];
-#pragma GCC unroll 2
-    for (int q = 0; q < kBlocks; ++q) {
-        const __m512 b = _mm512_maskz_loadu_ps(masks[q], bias + c0 + 16 * q);
-#pragma GCC unroll 4
-        for (int p = 0; p < kPixels; ++p)
-            acc[p][q] = b;
-    }
+    startTile(acc, bias + c0, masks);
     for (std::int64_t dt = r.dtLo; dt <= r.dtHi; ++dt)
         for (std::int64_t i = r.iLo; i < r.iHi; ++i) {
             const float *xr = x + ((r.f + dt) * H + r.h0 + i) * W * C + c0;
@@ -108,22 +132,14 @@ inline void tile(const DepthwiseShape &s, const Row &r, const float *x, const fl
                 }
             }
         }
-#pragma GCC unroll 4
-    for (int p = 0; p < kPixels; ++p)
-        if (!Checked || p < n)
-#pragma GCC unroll 2
-            for (int q = 0; q < kBlocks; ++q) {
-                _mm512_mask_storeu_ps(o + (wo0 + p) * C + c0 + 16 * q, masks[q], s.silu ? silu16(acc[p][q]) : acc[p][q]);
-                if (rowSum)
-                    rowSum[q] = _mm512_add_ps(rowSum[q], acc[p][q]);
-            }
+    storeTile(acc, s, masks, o + wo0 * C + c0, rowSum, Checked ? n : kPixels);
 }
 
 // The interior fast path for X3D's kernels (kw = 3, horizontal stride 1 or 2): 8 outputs of one
 // row x 2 blocks of 16 channels, 16 accumulators, and each input pixel loaded once per kernel row
 // and multiplied into every output it reaches (up to 3 of the 8), where tile() loads it once per
 // output: for stride 1, 26 loads per 48 multiply-adds instead of 10 per 8.
-constexpr int kRun = 8, kRunBlocks = 2, kRunGroup = 16 * kRunBlocks;
+constexpr int kRun = 8; // and kBlocks blocks of channels, as tile()
 
 template <int S, bool Relu>
 inline void run(const DepthwiseShape &s, const Row &r, const float *x, const float *taps, const float *bias, const __mmask16 *masks,
@@ -131,28 +147,22 @@ inline void run(const DepthwiseShape &s, const Row &r, const float *x, const flo
 {
     constexpr int K = 3, Span = (kRun - 1) * S + K; // input pixels the 8 outputs read in one kernel row
     const std::int64_t C = s.channels, W = s.width, H = s.height, kh = s.kh, pt = s.kt / 2;
-    __m512 acc[kRun][kRunBlocks];
-#pragma GCC unroll 2
-    for (int q = 0; q < kRunBlocks; ++q) {
-        const __m512 b = _mm512_maskz_loadu_ps(masks[q], bias + c0 + 16 * q);
-#pragma GCC unroll 8
-        for (int u = 0; u < kRun; ++u)
-            acc[u][q] = b;
-    }
+    __m512 acc[kRun][kBlocks];
+    startTile(acc, bias + c0, masks);
     for (std::int64_t dt = r.dtLo; dt <= r.dtHi; ++dt)
         for (std::int64_t i = r.iLo; i < r.iHi; ++i) {
             const float *xr = x + ((r.f + dt) * H + r.h0 + i) * W * C + (wo0 * S - s.padW) * C + c0;
             const float *tr = taps + ((dt + pt) * kh + i) * K * C + c0;
-            __m512 w[K][kRunBlocks];
+            __m512 w[K][kBlocks];
 #pragma GCC unroll 3
             for (int j = 0; j < K; ++j)
 #pragma GCC unroll 2
-                for (int q = 0; q < kRunBlocks; ++q)
+                for (int q = 0; q < kBlocks; ++q)
                     w[j][q] = _mm512_maskz_loadu_ps(masks[q], tr + j * C + 16 * q);
 #pragma GCC unroll 32
             for (int k = 0; k < Span; ++k)
 #pragma GCC unroll 2
-                for (int q = 0; q < kRunBlocks; ++q) {
+                for (int q = 0; q < kBlocks; ++q) {
                     const __m512 v = input16<Relu>(masks[q], xr + k * C + 16 * q);
 #pragma GCC unroll 8
                     for (int u = 0; u < kRun; ++u) {
@@ -162,14 +172,7 @@ inline void run(const DepthwiseShape &s, const Row &r, const float *x, const flo
                     }
                 }
         }
-#pragma GCC unroll 8
-    for (int u = 0; u < kRun; ++u)
-#pragma GCC unroll 2
-        for (int q = 0; q < kRunBlocks; ++q) {
-            _mm512_mask_storeu_ps(o + (wo0 + u) * C + c0 + 16 * q, masks[q], s.silu ? silu16(acc[u][q]) : acc[u][q]);
-            if (rowSum)
-                rowSum[q] = _mm512_add_ps(rowSum[q], acc[u][q]);
-        }
+    storeTile(acc, s, masks, o + wo0 * C + c0, rowSum, kRun);
 }
 
 template <bool Relu>
@@ -180,7 +183,6 @@ void rows(const DepthwiseShape &s, const float *x, const float *taps, const floa
     // Outputs [woLo, woHi) have all their taps inside the frame horizontally.
     const std::int64_t woLo = smaller(Wo, (s.padW + s.strideW - 1) / s.strideW);
     const std::int64_t woHi = larger(woLo, smaller(Wo, s.width - s.kw + s.padW < 0 ? 0 : (s.width - s.kw + s.padW) / s.strideW + 1));
-    static_assert(kRunGroup == kGroup, "the two paths share the channel groups");
     const bool fast = s.kw == 3 && (s.strideW == 1 || s.strideW == 2);
     for (std::int64_t row = begin; row < end; ++row) {
         Row r;
