@@ -13,9 +13,9 @@ layers:
 - X3D's stem: its (1, 3, 3) convolution is a 3x3 conv2d per frame, its depthwise (5, 1, 1) one a
   (5, 1) depthwise conv2d over the (B, C, T, H*W) view, BatchNorm folded;
 - the residual sum and its ReLU are one pass (aten::_add_relu_).
-The xtas:: ops are xtas's own kernels (core/ml/x3dops.cpp: one or two passes over memory where
-torch's operations make one each, measured in the README, Benchmarks); tools/x3d_ops.py defines
-them for Python with reference implementations, for the export's checks.
+The xtas:: ops run xtas's own kernels (core/ml/x3dops.cpp: one pass over memory, two with the
+excitation, where torch's operations make one pass per step; README, Benchmarks); tools/x3d_ops.py
+defines them for Python with reference implementations, for the export's checks.
 Float32 throughout: the arithmetic is the network's, only the summation order differs (and the
 folded BatchNorm rounds once instead of twice).
 

@@ -126,7 +126,12 @@ at::Tensor depthwiseKernel(const x3dkernels::DepthwiseShape &s, const at::Tensor
     return out;
 }
 
-bool useKernels(const at::Tensor &x) { return x.device().is_cpu() && x3dkernels::hasAvx512(); }
+// xtas's kernels read the tensors' memory directly: all three on the CPU (anything else goes to
+// torch's operations, which raise their own error for a mix of devices).
+bool useKernels(const at::Tensor &x, const at::Tensor &taps, const at::Tensor &bias)
+{
+    return x.device().is_cpu() && taps.device().is_cpu() && bias.device().is_cpu() && x3dkernels::hasAvx512();
+}
 
 // xtas::depthwise3d: a depthwise kt x kh x kw convolution of each clip, over channels-last frames
 // (B*T, C, H, W) with T = frames; taps (kt, C, 1, kh, kw), bias (C). Temporal stride 1 and zero
@@ -140,7 +145,7 @@ at::Tensor depthwise3d(const at::Tensor &x, const at::Tensor &taps, const at::Te
     x3dkernels::DepthwiseShape s = depthwiseShape("xtas::depthwise3d", x, taps, bias, frames, stride, padding);
     s.reluInput = reluInput;
     s.silu = silu;
-    return useKernels(x) ? depthwiseKernel(s, x, taps, bias, nullptr) : depthwiseComposite(s, x, taps, bias);
+    return useKernels(x, taps, bias) ? depthwiseKernel(s, x, taps, bias, nullptr) : depthwiseComposite(s, x, taps, bias);
 }
 
 // xtas::depthwise3d_excite_silu: the same convolution (y), then squeeze-excitation and Swish:
@@ -153,12 +158,12 @@ at::Tensor depthwise3dExciteSilu(const at::Tensor &x, const at::Tensor &taps, co
     x3dkernels::DepthwiseShape s = depthwiseShape("xtas::depthwise3d_excite_silu", x, taps, bias, frames, stride, padding);
     s.reluInput = reluInput;
     checkExcitation(w1, b1, w2, b2, s.channels);
-    if (!useKernels(x))
+    if (!useKernels(x, taps, bias))
         return exciteComposite(s, x, taps, bias, w1, b1, w2, b2);
     at::Tensor sums;
     at::Tensor y = depthwiseKernel(s, x, taps, bias, &sums);
     const std::int64_t N = x.size(0), C = s.channels, Ho = s.outHeight(), pixels = Ho * s.outWidth();
-    // Each clip's sum in double, so the order of its rows cannot matter.
+    // Each clip's row sums added in double and rounded to float: the order of the additions cannot show.
     const at::Tensor mean = (sums.to(at::kDouble).view({N / frames, frames * Ho, C}).sum(1) / double(frames * pixels)).to(at::kFloat);
     const at::Tensor scale = excitation(mean, w1, b1, w2, b2).contiguous();
     const float *cp = scale.data_ptr<float>();
