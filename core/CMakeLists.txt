@@ -146,12 +146,13 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILE
   target_compile_definitions(xtas_ml PRIVATE XTAS_X3DKERNELS_AVX512)
 endif()
 set_source_files_properties(ml/x3dkernels.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
-# at::parallel_for is an OpenMP loop in the header, serial in a file built without OpenMP: the
-# files that call it are built with it (and so without the precompiled header) and run on torch's
-# threads, the same libgomp that libtorch uses. Eigen would parallelise its own products under
-# OpenMP as well: not in the BiLSTM, whose threads are its two directions.
+# at::parallel_for is an OpenMP loop in the header, serial in a file built without OpenMP: the X3D
+# ops and the BiLSTM (its two directions) are built with it (and so without the precompiled
+# header) and run on torch's threads, the same libgomp that libtorch uses. Eigen would parallelise
+# its own products under OpenMP as well: not in the BiLSTM. dropoutresidual.cpp stays serial:
+# built with OpenMP, MS-TCN++ training ran 30% slower on one thread (README, Benchmarks).
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-set_source_files_properties(ml/x3dops.cpp ml/dropoutresidual.cpp ml/fusedlstm.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON
+set_source_files_properties(ml/x3dops.cpp ml/fusedlstm.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON
                             COMPILE_OPTIONS "${OpenMP_CXX_FLAGS}")
 set_source_files_properties(ml/fusedlstm.cpp PROPERTIES COMPILE_DEFINITIONS EIGEN_DONT_PARALLELIZE)
 target_link_libraries(xtas_ml PRIVATE ${OpenMP_CXX_LIBRARIES})
