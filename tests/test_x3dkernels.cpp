@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 #include <cstring>
+#include <iterator>
 #include <random>
 #include <vector>
 
@@ -114,6 +115,9 @@ QString compare(const Case &t, bool withSums)
     return {};
 }
 
+// The columns of depthwiseMatchesDirectLoops' rows: makeCase's arguments, in its order.
+constexpr const char *kShapeColumns[] = {"clips", "frames", "height", "width", "channels", "kt", "kh", "kw", "sh", "sw", "ph", "pw"};
+
 } // namespace
 
 class TestX3dKernels : public QObject {
@@ -121,7 +125,7 @@ class TestX3dKernels : public QObject {
 private Q_SLOTS:
     void depthwiseMatchesDirectLoops_data()
     {
-        for (const char *name : {"clips", "frames", "height", "width", "channels", "kt", "kh", "kw", "sh", "sw", "ph", "pw"})
+        for (const char *name : kShapeColumns)
             QTest::addColumn<int>(name);
         // X3D's: 3x3x3, padding 1, stride 1 or 2; widths with runs of 8 interior outputs and a rest.
         QTest::newRow("X3D stride 1, 54 channels") << 2 << 4 << 6 << 29 << 54 << 3 << 3 << 3 << 1 << 1 << 1 << 1;
@@ -148,10 +152,9 @@ private Q_SLOTS:
     {
         if (!hasAvx512())
             QSKIP("this CPU (or build) has no AVX-512: the ops use torch's operations here (opsMatchTorchOperations)");
-        std::array<int, 12> v{};
-        const char *names[] = {"clips", "frames", "height", "width", "channels", "kt", "kh", "kw", "sh", "sw", "ph", "pw"};
+        std::array<int, std::size(kShapeColumns)> v{};
         for (std::size_t i = 0; i < v.size(); ++i)
-            v[i] = *static_cast<const int *>(QTest::qData(names[i], QMetaType::Int));
+            v[i] = *static_cast<const int *>(QTest::qData(kShapeColumns[i], QMetaType::Int));
         Case t = makeCase(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11], unsigned(v[4] * 131 + v[3]));
         for (const bool relu : {false, true})
             for (const bool silu : {false, true}) {

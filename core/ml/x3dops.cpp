@@ -191,28 +191,23 @@ Expected<double> x3dOpDifference(const X3dOpCase &c, unsigned seed)
         const at::Tensor w1 = at::randn({R, C}, gen, options) * 0.3, b1 = at::randn({R}, gen, options);
         const at::Tensor w2 = at::randn({C, R}, gen, options) * 0.3, b2 = at::randn({C}, gen, options);
         const std::vector<std::int64_t> stride{c.stride, c.stride}, padding{1, 1};
-        at::Tensor got, want;
-        if (c.excite) {
-            got = c10::Dispatcher::singleton()
-                      .findSchemaOrThrow("xtas::depthwise3d_excite_silu", "")
-                      .typed<at::Tensor(const at::Tensor &, const at::Tensor &, const at::Tensor &, std::int64_t, c10::IntArrayRef,
-                                        c10::IntArrayRef, bool, const at::Tensor &, const at::Tensor &, const at::Tensor &,
-                                        const at::Tensor &)>()
-                      .call(x, taps, bias, c.frames, stride, padding, c.reluInput, w1, b1, w2, b2);
-            x3dkernels::DepthwiseShape s = depthwiseShape("probe", x, taps, bias, c.frames, stride, padding);
-            s.reluInput = c.reluInput;
-            want = exciteComposite(s, x, taps, bias, w1, b1, w2, b2);
-        } else {
-            got = c10::Dispatcher::singleton()
-                      .findSchemaOrThrow("xtas::depthwise3d", "")
-                      .typed<at::Tensor(const at::Tensor &, const at::Tensor &, const at::Tensor &, std::int64_t, c10::IntArrayRef,
-                                        c10::IntArrayRef, bool, bool)>()
-                      .call(x, taps, bias, c.frames, stride, padding, c.reluInput, c.silu);
-            x3dkernels::DepthwiseShape s = depthwiseShape("probe", x, taps, bias, c.frames, stride, padding);
-            s.reluInput = c.reluInput;
-            s.silu = c.silu;
-            want = depthwiseComposite(s, x, taps, bias);
-        }
+        // The op first: a wrong argument is refused in its words.
+        const at::Tensor got =
+            c.excite ? c10::Dispatcher::singleton()
+                           .findSchemaOrThrow("xtas::depthwise3d_excite_silu", "")
+                           .typed<at::Tensor(const at::Tensor &, const at::Tensor &, const at::Tensor &, std::int64_t, c10::IntArrayRef,
+                                             c10::IntArrayRef, bool, const at::Tensor &, const at::Tensor &, const at::Tensor &,
+                                             const at::Tensor &)>()
+                           .call(x, taps, bias, c.frames, stride, padding, c.reluInput, w1, b1, w2, b2)
+                     : c10::Dispatcher::singleton()
+                           .findSchemaOrThrow("xtas::depthwise3d", "")
+                           .typed<at::Tensor(const at::Tensor &, const at::Tensor &, const at::Tensor &, std::int64_t, c10::IntArrayRef,
+                                             c10::IntArrayRef, bool, bool)>()
+                           .call(x, taps, bias, c.frames, stride, padding, c.reluInput, c.silu);
+        x3dkernels::DepthwiseShape s = depthwiseShape("probe", x, taps, bias, c.frames, stride, padding);
+        s.reluInput = c.reluInput;
+        s.silu = c.silu && !c.excite; // the excitation's Swish is its own
+        const at::Tensor want = c.excite ? exciteComposite(s, x, taps, bias, w1, b1, w2, b2) : depthwiseComposite(s, x, taps, bias);
         if (!got.sizes().equals(want.sizes()) || !got.is_contiguous(at::MemoryFormat::ChannelsLast))
             return makeError(QStringLiteral("the op returned a tensor of another shape or layout"));
         return ((got - want).abs().max() / want.abs().max()).item<double>();
